@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(otvec VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Raster-image vectorizer by optimal-transport reconstruction")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OTVEC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OTVEC_BUILD_TOOLS "Build the otvec command line and benchmark" ON)
+option(OTVEC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(OTVEC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(CGAL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
+
+set(OTVEC_WARNINGS -Wall -Wextra)
+
+add_library(otvec
+  src/io/point_set.cpp
+  src/transport/transport_cost.cpp
+  src/transport/triangulation.cpp
+  src/transport/engine.cpp
+  src/transport/reconstruct.cpp
+  src/baseline/cgal_baseline.cpp
+)
+add_library(otvec::otvec ALIAS otvec)
+set_target_properties(otvec PROPERTIES EXPORT_NAME otvec)
+target_include_directories(otvec PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
+target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO)
+target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+if(OTVEC_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+  add_executable(otvec_cli tools/otvec_main.cpp)
+  set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
+  target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
+  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+if(OTVEC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Install rules and an exported package so that find_package(otvec) works.
+include(CMakePackageConfigHelpers)
+install(TARGETS otvec EXPORT otvecTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/otvec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT otvecTargets NAMESPACE otvec:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/otvec)
+configure_package_config_file(cmake/otvecConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/otvecConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/otvec)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/otvecConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/otvecConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/otvecConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/otvec)

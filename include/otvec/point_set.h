@@ -1,0 +1,44 @@
+#pragma once
+//! \file point_set.h
+//! Mass-weighted 2D point sets and their plain-text form.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace otvec {
+
+//! A point of the plane carrying a positive mass.
+struct WeightedPoint {
+  double x = 0;     //!< abscissa, input units
+  double y = 0;     //!< ordinate, input units (for images: pixels, y pointing down)
+  double mass = 1;  //!< mass, > 0
+};
+
+//! A weighted point set with the frame it came from.
+struct PointSet {
+  std::vector<WeightedPoint> points;  //!< the points
+  double width = 0;   //!< frame width (image width in pixels), 0 when the input had no frame
+  double height = 0;  //!< frame height (image height in pixels), 0 when the input had no frame
+
+  //! Sum of all masses.
+  double total_mass() const;
+  //! True when the set came from an image (it has a frame).
+  bool has_frame() const { return width > 0 && height > 0; }
+};
+
+//! \brief Reads a text point set: one point a line, `x y` or `x y mass`, separated by
+//! spaces, tabs or commas; `#` starts a comment; blank lines are skipped.
+//! \param name the file name used in error messages
+//! \throw InvalidInput naming the file and line for a non-number, a missing coordinate,
+//!        NaN or infinity, a mass <= 0, or an empty set
+PointSet read_point_set(std::istream& in, const std::string& name);
+
+//! \brief Reads a text point set from a file (see the stream overload).
+//! \throw IoError when the file cannot be opened; InvalidInput as the stream overload
+PointSet read_point_set_file(const std::string& path);
+
+//! Writes a point set in the format read_point_set accepts (`x y mass` a line).
+void write_point_set(std::ostream& out, const PointSet& set);
+
+} // namespace otvec

@@ -1,0 +1,104 @@
+#pragma once
+//! \file reconstruct.h
+//! Optimal-transport reconstruction and simplification of a weighted point set
+//! (de Goes, Cohen-Steiner, Alliez, Desbrun; thesis chapters 2-3).
+
+#include "otvec/point_set.h"
+#include "otvec/transport_cost.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace otvec {
+
+//! Tuning of reconstruct(); every field has a usable default.
+struct ReconstructOptions {
+  size_t target_vertices = 0;      //!< stop at this many vertices (pins not counted); 0: no target
+  double tolerance = 0;            //!< max RMS normal transport distance per simplex, input units; 0: off
+  double tangential_tolerance = 0; //!< max RMS tangential transport distance per edge; 0: off
+  std::vector<size_t> levels;      //!< extra vertex counts at which to keep a result (fine to coarse)
+  size_t sample_size = 10;         //!< multiple-choice sample (Sec. 3.6.2); 0: exhaustive queue throughout
+  size_t relocation_steps = 100;   //!< relocate vertices during the last this-many collapses (Sec. 3.6.3)
+  bool relocate_every_step = false;//!< relocate after every collapse
+  size_t init_points = 0;          //!< build T0 from a random subset of this many points (Sec. 3.6.1); 0: all
+  double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
+  double max_width = 0;            //!< largest width of an edge's measure (width-aware transport); 0: bare segments
+  uint64_t seed = 1;               //!< seed of every random choice
+  bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
+  bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
+  //! Called now and then with (collapses done, collapses expected); may be empty.
+  std::function<void(size_t, size_t)> progress;
+};
+
+//! A solid edge of the reconstruction.
+struct ResultEdge {
+  int a = 0;              //!< index of the first vertex
+  int b = 0;              //!< index of the second vertex
+  double mass = 0;        //!< M_e
+  double normal = 0;      //!< N^2, squared normal cost
+  double tangential = 0;  //!< T^2, squared tangential cost
+  double relevance = 0;   //!< r_e of Sec. 3.5
+  double width = 0;       //!< w_e, the width of the edge's measure (0 without the width model)
+};
+
+//! A vertex that carries mass and no kept edge.
+struct IsolatedVertex {
+  Vec2 position;   //!< where it is
+  double mass = 0; //!< its mass M_v
+};
+
+//! A segment, for drawing the triangulation.
+struct Segment {
+  Vec2 a;  //!< one end
+  Vec2 b;  //!< other end
+};
+
+//! One reconstruction: plain data that exporters can use without the engine.
+struct Reconstruction {
+  std::vector<Vec2> vertices;          //!< vertex positions (pins excluded)
+  std::vector<double> vertex_mass;     //!< M_v per vertex (points sent to that vertex)
+  std::vector<ResultEdge> edges;       //!< kept solid edges
+  std::vector<ResultEdge> filtered_edges; //!< solid edges dropped by the relevance threshold
+  std::vector<IsolatedVertex> isolated;//!< vertices with mass and no kept edge
+  std::vector<Segment> ghost_edges;    //!< triangulation edges carrying no mass (when asked)
+  double cost = 0;             //!< W2 of the plan, Eq. 2.6
+  double normal_cost = 0;      //!< sqrt of the normal parts (edges' N^2 and vertices' Eq. 2.3)
+  double tangential_cost = 0;  //!< sqrt of the edges' T^2
+  double total_mass = 0;       //!< mass of the input
+  size_t target = 0;           //!< the vertex count this result was asked for (0: tolerance)
+  bool complete = true;        //!< false when the run stopped before the vertex count
+};
+
+//! Counters and timings of a run.
+struct ReconstructStats {
+  size_t input_points = 0;       //!< points given
+  size_t distinct_points = 0;    //!< after merging coincident points
+  size_t initial_vertices = 0;   //!< vertices of T0 (pins not counted)
+  size_t collapses = 0;          //!< half-edge collapses done
+  size_t flips = 0;              //!< edge flips done to make collapses possible (Sec. 3.3.1)
+  size_t relocations = 0;        //!< vertex moves accepted (Sec. 3.4)
+  size_t simulations = 0;        //!< collapses simulated
+  size_t blocked = 0;            //!< simulated collapses that flips could not make valid
+  size_t tolerance_rejections = 0; //!< simulated collapses rejected by the tolerance
+  double seconds_triangulate = 0;  //!< Delaunay and the initial plan
+  double seconds_simplify = 0;     //!< the collapse loop, relocation included
+  double seconds_extract = 0;      //!< building the results
+};
+
+//! What reconstruct() returns.
+struct ReconstructResult {
+  Reconstruction result;               //!< at the target (or where the tolerance stopped it)
+  std::vector<Reconstruction> levels;  //!< one per requested level, in the order asked
+  ReconstructStats stats;              //!< counters and timings
+};
+
+//! \brief Reconstructs a point set as vertices and edges minimizing the W2 transport cost.
+//! \param points the input, masses > 0 (coincident points merge their mass)
+//! \param options target count and/or tolerance, and the tuning of the algorithm
+//! \pre options.target_vertices > 0 or options.tolerance > 0 or options.tangential_tolerance > 0
+//! \throw InvalidInput for an empty set, a non-finite coordinate, a mass <= 0, or no stop rule
+ReconstructResult reconstruct(const std::vector<WeightedPoint>& points, const ReconstructOptions& options);
+
+} // namespace otvec

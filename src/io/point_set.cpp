@@ -1,0 +1,98 @@
+// Reading and writing text point sets.
+#include "otvec/point_set.h"
+
+#include "otvec/errors.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <istream>
+#include <ostream>
+
+namespace otvec {
+
+double PointSet::total_mass() const {
+  double m = 0;
+  for (const WeightedPoint& p : points) m += p.mass;
+  return m;
+}
+
+namespace {
+
+bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
+
+// Splits a line into at most 4 fields; returns the number found (4 means "too many").
+int split_fields(std::string_view line, std::string_view fields[4]) {
+  int n = 0;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_separator(line[i])) ++i;
+    if (i >= line.size()) break;
+    size_t j = i;
+    while (j < line.size() && !is_separator(line[j])) ++j;
+    if (n == 4) return 4;
+    fields[n++] = line.substr(i, j - i);
+    i = j;
+  }
+  return n;
+}
+
+[[noreturn]] void fail(const std::string& name, size_t line_no, const std::string& what) {
+  throw InvalidInput("cannot read '" + name + "': line " + std::to_string(line_no) + ": " + what);
+}
+
+double parse_number(std::string_view f, const std::string& name, size_t line_no, const char* what) {
+  double v = 0;
+  const char* b = f.data();
+  const char* e = f.data() + f.size();
+  if (b != e && *b == '+') ++b;
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  if (ec == std::errc::result_out_of_range) fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is out of range");
+  if (ec != std::errc() || ptr != e)
+    fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is not a number");
+  if (!std::isfinite(v)) fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is not finite");
+  return v;
+}
+
+} // namespace
+
+PointSet read_point_set(std::istream& in, const std::string& name) {
+  PointSet set;
+  std::string line;
+  size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::string_view view(line);
+    if (size_t hash = view.find('#'); hash != std::string_view::npos) view = view.substr(0, hash);
+    std::string_view fields[4];
+    int n = split_fields(view, fields);
+    if (n == 0) continue;
+    if (n == 1) fail(name, line_no, "missing coordinate (expected 'x y' or 'x y mass')");
+    if (n == 4) fail(name, line_no, "too many fields (expected 'x y' or 'x y mass')");
+    WeightedPoint p;
+    p.x = parse_number(fields[0], name, line_no, "x");
+    p.y = parse_number(fields[1], name, line_no, "y");
+    if (n == 3) {
+      p.mass = parse_number(fields[2], name, line_no, "mass");
+      if (!(p.mass > 0)) fail(name, line_no, "mass " + std::string(fields[2]) + " is not positive");
+    }
+    set.points.push_back(p);
+  }
+  if (in.bad()) throw IoError("cannot read '" + name + "': read error");
+  if (set.points.empty()) throw InvalidInput("cannot read '" + name + "': no points in it");
+  return set;
+}
+
+PointSet read_point_set_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot open '" + path + "': no such file or not readable");
+  return read_point_set(in, path);
+}
+
+void write_point_set(std::ostream& out, const PointSet& set) {
+  out << std::setprecision(17);
+  for (const WeightedPoint& p : set.points) out << p.x << ' ' << p.y << ' ' << p.mass << '\n';
+}
+
+} // namespace otvec

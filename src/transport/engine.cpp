@@ -1,0 +1,804 @@
+// The transport-simplification engine: thesis chapter 3 on CGAL's 2D triangulation.
+//
+// State. Every input point (coincident points merged) is assigned to one edge of the
+// triangulation, its nearest among the edges considered when it was last reassigned (Sec. 2.4);
+// each edge record keeps the list of its points and the cheaper of the two plans of Sec. 2.4:
+// "solid" (the points go onto the edge's uniform measure) or "to endpoints" (each point goes to
+// its nearest endpoint, which makes it part of that vertex's measure). Since both plans are local
+// to one edge, the squared total cost of Eq. 2.6 is the sum of the records' costs. An edge with
+// a pin (a bounding-box corner) as an endpoint is never solid and sends its points to its other
+// endpoint, so that pins never carry mass.
+//
+// A half-edge collapse (src -> dst) re-triangulates the star polygon of src without src: first
+// the flips of Sec. 3.3.1 (on the ring polygon alone), then a fan from dst. The points of every
+// edge of the old star are reassigned to their nearest edge of the new triangles, and the change
+// of cost is delta = (new cost of those edges) - (old cost of the star's edges).
+#include "transport/engine.h"
+
+#include "otvec/errors.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace otvec::detail {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Squared distance from (px, py) to the segment (a, b).
+double segment_distance2(double px, double py, const Point& a, const Point& b) {
+  const double ex = b.x() - a.x(), ey = b.y() - a.y();
+  const double qx = px - a.x(), qy = py - a.y();
+  const double len2 = ex * ex + ey * ey;
+  double u = len2 > 0 ? (qx * ex + qy * ey) / len2 : 0;
+  u = std::clamp(u, 0.0, 1.0);
+  const double dx = qx - u * ex, dy = qy - u * ey;
+  return dx * dx + dy * dy;
+}
+
+double distance2(double px, double py, const Point& a) {
+  const double dx = px - a.x(), dy = py - a.y();
+  return dx * dx + dy * dy;
+}
+
+// Where the supporting line of (a, b) meets the line (src, dst): distance from dst (Sec. 3.3.1).
+double blocking_distance(const Point& src, const Point& dst, const Point& a, const Point& b) {
+  const double dx = src.x() - dst.x(), dy = src.y() - dst.y();
+  const double ex = b.x() - a.x(), ey = b.y() - a.y();
+  const double den = dx * ey - dy * ex;
+  if (den == 0) return 0;
+  const double s = ((a.x() - dst.x()) * ey - (a.y() - dst.y()) * ex) / den;
+  return std::abs(s) * std::sqrt(dx * dx + dy * dy);
+}
+
+} // namespace
+
+Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOptions& options)
+    : opt_(options), rng_(options.seed) {
+  input_points_ = points.size();
+  if (points.empty()) throw InvalidInput("reconstruct: the point set is empty");
+  if (opt_.target_vertices == 0 && !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0))
+    throw InvalidInput("reconstruct: give a target vertex count or a tolerance");
+  if (!(opt_.tolerance >= 0) || !(opt_.tangential_tolerance >= 0) || !(opt_.max_width >= 0) ||
+      !(opt_.relevance >= 0))
+    throw InvalidInput("reconstruct: tolerances, max_width and relevance must be >= 0");
+  // Merge coincident points (sorted lexicographically), checking the input as we go.
+  std::vector<int> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const WeightedPoint& p = points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a non-finite coordinate");
+    if (!(p.mass > 0) || !std::isfinite(p.mass))
+      throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a mass that is not positive and finite");
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return points[a].x < points[b].x || (points[a].x == points[b].x && points[a].y < points[b].y);
+  });
+  samples_.reserve(points.size());
+  for (int i : order) {
+    const WeightedPoint& p = points[i];
+    if (!samples_.empty() && samples_.back().x == p.x && samples_.back().y == p.y)
+      samples_.back().m += p.mass;
+    else
+      samples_.push_back({p.x, p.y, p.mass, -1});
+    total_mass_ += p.mass;
+  }
+  stats_.input_points = points.size();
+  stats_.distinct_points = samples_.size();
+}
+
+int Engine::new_record(int a, int b) {
+  int r;
+  if (!free_records_.empty()) {
+    r = free_records_.back();
+    free_records_.pop_back();
+    records_[r] = EdgeRecord{};
+  } else {
+    r = static_cast<int>(records_.size());
+    records_.emplace_back();
+  }
+  records_[r].a = a;
+  records_[r].b = b;
+  records_[r].used = true;
+  return r;
+}
+
+void Engine::free_record(int r) {
+  records_[r].used = false;
+  records_[r].head = -1;
+  records_[r].count = 0;
+  free_records_.push_back(r);
+}
+
+void Engine::assign_to_record(int s, int r) {
+  samples_[s].next = records_[r].head;
+  records_[r].head = s;
+  records_[r].count++;
+}
+
+// --- Set-up (Sec. 3.2 and 3.6.1) ------------------------------------------------------------
+
+void Engine::build_initial_triangulation() {
+  const size_t n = samples_.size();
+  double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
+  for (const Sample& s : samples_) {
+    xmin = std::min(xmin, s.x); xmax = std::max(xmax, s.x);
+    ymin = std::min(ymin, s.y); ymax = std::max(ymax, s.y);
+  }
+  // A loose bounding box, as CGAL's package makes it: half the larger side on every side.
+  double dl = 0.5 * std::max(xmax - xmin, ymax - ymin);
+  if (!(dl > 0)) dl = std::max({1.0, std::abs(xmin), std::abs(ymin)});
+  const Point corners[4] = {{xmin - dl, ymin - dl}, {xmax + dl, ymin - dl}, {xmax + dl, ymax + dl}, {xmin - dl, ymax + dl}};
+
+  // The points of T0: all of them, or a seeded random subset (Sec. 3.6.1).
+  std::vector<int> chosen(n);
+  std::iota(chosen.begin(), chosen.end(), 0);
+  bool subset = opt_.init_points > 0 && opt_.init_points < n;
+  if (subset) {
+    for (size_t i = 0; i < opt_.init_points; ++i) {
+      std::uniform_int_distribution<size_t> pick(i, n - 1);
+      std::swap(chosen[i], chosen[pick(rng_)]);
+    }
+    chosen.resize(opt_.init_points);
+    std::sort(chosen.begin(), chosen.end());
+  }
+  std::vector<std::pair<Point, int>> sites;
+  sites.reserve(chosen.size() + 4);
+  for (int i = 0; i < 4; ++i) sites.push_back({corners[i], i});
+  for (size_t k = 0; k < chosen.size(); ++k)
+    sites.push_back({Point(samples_[chosen[k]].x, samples_[chosen[k]].y), static_cast<int>(4 + k)});
+  dt_.insert(sites.begin(), sites.end());
+  dt_.infinite_vertex()->info() = -1;
+
+  const size_t nv = chosen.size() + 4;
+  vh_.assign(nv, VertexHandle());
+  for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v) vh_[v->info()] = v;
+  alive_.assign(nv, 1);
+  dense_.clear();
+  dense_pos_.assign(nv, -1);
+  for (size_t v = 4; v < nv; ++v) {
+    dense_pos_[v] = static_cast<int>(dense_.size());
+    dense_.push_back(static_cast<int>(v));
+  }
+  stats_.initial_vertices = nv - 4;
+
+  // One record per finite edge, referenced from both of its faces.
+  records_.clear();
+  records_.reserve(3 * nv);
+  for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info() = {-1, -1, -1};
+  for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
+    FaceHandle f = e->first;
+    const int i = e->second;
+    const int a = f->vertex(Triangulation::ccw(i))->info(), b = f->vertex(Triangulation::cw(i))->info();
+    const int r = new_record(a, b);
+    f->info()[i] = r;
+    FaceHandle g = f->neighbor(i);
+    g->info()[g->index(f)] = r;
+  }
+
+  // The initial plan: each point of T0 on its own vertex, at cost zero (through an incident
+  // edge sent to its endpoints); the others on the nearest edge of the face that holds them.
+  std::vector<char> in_t0(n, subset ? 0 : 1);
+  if (subset) for (int i : chosen) in_t0[i] = 1;
+  size_t k = 0;
+  FaceHandle hint;
+  for (size_t s = 0; s < n; ++s) {
+    if (in_t0[s]) {
+      VertexHandle v = vh_[4 + k++];
+      FaceHandle f = v->face();
+      assign_to_record(static_cast<int>(s), f->info()[Triangulation::cw(f->index(v))]);
+      continue;
+    }
+    const Point p(samples_[s].x, samples_[s].y);
+    FaceHandle f = dt_.locate(p, hint);
+    hint = f;
+    int best = -1;
+    double best_d = kInf;
+    if (!dt_.is_infinite(f)) {
+      for (int i = 0; i < 3; ++i) {
+        const int r = f->info()[i];
+        if (r < 0 || (is_pin(records_[r].a) && is_pin(records_[r].b))) continue;
+        const double d = segment_distance2(p.x(), p.y(), pos(records_[r].a), pos(records_[r].b));
+        if (d < best_d) { best_d = d; best = r; }
+      }
+    }
+    if (best < 0) {
+      VertexHandle v = dt_.nearest_vertex(p);
+      FaceHandle g = v->face();
+      best = g->info()[Triangulation::cw(g->index(v))];
+    }
+    assign_to_record(static_cast<int>(s), best);
+  }
+  for (size_t r = 0; r < records_.size(); ++r) refresh_record(static_cast<int>(r));
+  stamp_.assign(nv, 0);
+  best_target_.assign(nv, -1);
+}
+
+// --- Costs (Sec. 2.3-2.4) --------------------------------------------------------------------
+
+EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
+  const Point pa = pos(a), pb = pos(b);
+  const bool a_ok = !is_pin(a), b_ok = !is_pin(b);
+  if (static_cast<int>(edge_samples_.size()) < n) {
+    edge_samples_.resize(2 * n);
+    atoms_.resize(2 * n);
+  }
+  const Vec2 va{pa.x(), pa.y()}, vb{pb.x(), pb.y()};
+  double endpoint = 0;
+  for (int k = 0; k < n; ++k) {
+    const Sample& s = samples_[list[k]];
+    const double da = a_ok ? distance2(s.x, s.y, pa) : kInf;
+    const double db = b_ok ? distance2(s.x, s.y, pb) : kInf;
+    endpoint += s.m * std::min(da, db);
+    if (a_ok && b_ok) edge_samples_[k] = project_onto_edge(va, vb, WeightedPoint{s.x, s.y, s.m});
+  }
+  if (!(a_ok && b_ok)) {
+    EdgePlan plan;
+    for (int k = 0; k < n; ++k) plan.edge.mass += samples_[list[k]].m;
+    plan.endpoint_cost = endpoint;
+    plan.solid = false;
+    return plan;
+  }
+  const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pa, pb)));
+  EdgeCost cost = edge_cost(std::span<EdgeSample>(edge_samples_.data(), n), len, opt_.max_width,
+                            std::span<Atom1d>(atoms_.data(), n));
+  return choose_edge_or_endpoints(cost, endpoint);
+}
+
+void Engine::refresh_record(int r) {
+  EdgeRecord& rec = records_[r];
+  if (!rec.used) return;
+  collected_.clear();
+  for (int s = rec.head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+  const EdgePlan plan = plan_edge(rec.a, rec.b, collected_.data(), static_cast<int>(collected_.size()));
+  rec.mass = plan.edge.mass;
+  rec.normal = plan.edge.normal;
+  rec.tangential = plan.edge.tangential;
+  rec.width = plan.edge.width;
+  rec.endpoint = plan.endpoint_cost;
+  rec.solid = plan.solid;
+}
+
+// Assigns every collected sample to its nearest edge of region_ (Sec. 2.4, first step), then
+// chooses each edge's plan (second step). Returns the squared cost of the region.
+double Engine::evaluate_region(bool& within_tolerance) {
+  const int ne = static_cast<int>(region_.size());
+  const int ns = static_cast<int>(collected_.size());
+  assign_.resize(ns);
+  for (RegionEdge& e : region_) e.count = 0;
+  for (int k = 0; k < ns; ++k) {
+    const Sample& s = samples_[collected_[k]];
+    int best = -1;
+    double best_d = kInf;
+    bool best_touches_pin = true;
+    for (int e = 0; e < ne; ++e) {
+      const RegionEdge& re = region_[e];
+      const bool touches_pin = is_pin(re.a) || is_pin(re.b);
+      if (is_pin(re.a) && is_pin(re.b)) continue;
+      const double d = segment_distance2(s.x, s.y, pos(re.a), pos(re.b));
+      // Ties (a point on a vertex) go to an edge that can carry mass.
+      if (d < best_d || (d == best_d && best_touches_pin && !touches_pin)) {
+        best_d = d;
+        best = e;
+        best_touches_pin = touches_pin;
+      }
+    }
+    assign_[k] = best;
+    region_[best].count++;
+  }
+  int first = 0;
+  for (RegionEdge& e : region_) { e.first = first; first += e.count; e.count = 0; }
+  bucket_.resize(ns);
+  for (int k = 0; k < ns; ++k) {
+    RegionEdge& e = region_[assign_[k]];
+    bucket_[e.first + e.count++] = collected_[k];
+  }
+  double total = 0;
+  within_tolerance = true;
+  const double tn2 = opt_.tolerance * opt_.tolerance, tt2 = opt_.tangential_tolerance * opt_.tangential_tolerance;
+  for (RegionEdge& e : region_) {
+    e.plan = plan_edge(e.a, e.b, bucket_.data() + e.first, e.count);
+    total += e.plan.cost();
+    if (e.count == 0) continue;
+    const double m = e.plan.edge.mass;
+    const double normal = e.plan.solid ? e.plan.edge.normal : e.plan.endpoint_cost;
+    if (tn2 > 0 && normal > tn2 * m) within_tolerance = false;
+    if (tt2 > 0 && e.plan.solid && e.plan.edge.tangential > tt2 * m) within_tolerance = false;
+  }
+  return total;
+}
+
+// Writes the evaluated region into the records (each region edge must have one by now).
+void Engine::commit_region() {
+  for (RegionEdge& e : region_) {
+    EdgeRecord& rec = records_[e.record];
+    rec.head = -1;
+    rec.count = 0;
+    for (int k = 0; k < e.count; ++k) assign_to_record(bucket_[e.first + k], e.record);
+    rec.mass = e.plan.edge.mass;
+    rec.normal = e.plan.edge.normal;
+    rec.tangential = e.plan.edge.tangential;
+    rec.width = e.plan.edge.width;
+    rec.endpoint = e.plan.endpoint_cost;
+    rec.solid = e.plan.solid;
+  }
+}
+
+// --- Collapse (Sec. 3.3 and 3.3.1) -------------------------------------------------------------
+
+// The flip procedure of Sec. 3.3.1 on the ring polygon of src (in poly_): while some ring edge
+// blocks dst, remove the blocking edge farthest from dst (distance D) by flipping one of the
+// two spokes at its ends, the one whose new ring edge has the smaller D. Records the triangles
+// the flips leave outside the star in flips_. Returns false when no flip can unblock it.
+bool Engine::make_collapsible(int src, int dst) {
+  const Point ps = pos(src), pd = pos(dst);
+  for (;;) {
+    const int k = static_cast<int>(poly_.size());
+    blocking_.clear();
+    for (int i = 0; i < k; ++i) {
+      const int a = poly_[i], b = poly_[(i + 1) % k];
+      if (a == dst || b == dst) continue;
+      if (!is_ccw(pd, pos(a), pos(b))) blocking_.push_back({i, blocking_distance(ps, pd, pos(a), pos(b))});
+    }
+    if (blocking_.empty()) return true;
+    if (k <= 3) return false;
+    std::sort(blocking_.begin(), blocking_.end(), [](const Blocking& x, const Blocking& y) { return x.d > y.d; });
+    // Can the spoke (src, poly_[i]) be flipped? Its quadrilateral must be strictly convex.
+    auto flippable = [&](int i) {
+      const int c = poly_[i];
+      if (c == dst) return false;
+      const Point& p = pos(poly_[(i + k - 1) % k]);
+      const Point& n = pos(poly_[(i + 1) % k]);
+      return is_ccw(p, pos(c), n) && is_ccw(ps, p, n);
+    };
+    // D of the ring edge (p, n) a flip would create (0 when it does not block).
+    auto chord_d = [&](int p, int n) {
+      if (p == dst || n == dst || is_ccw(pd, pos(p), pos(n))) return 0.0;
+      return blocking_distance(ps, pd, pos(p), pos(n));
+    };
+    int flip_at = -1;
+    for (const Blocking& bl : blocking_) {
+      const int i = bl.index, j = (bl.index + 1) % k;
+      double best = kInf;
+      if (flippable(i)) {
+        const double d = chord_d(poly_[(i + k - 1) % k], poly_[j]);
+        if (d < best) { best = d; flip_at = i; }
+      }
+      if (flippable(j)) {
+        const double d = chord_d(poly_[i], poly_[(j + 1) % k]);
+        if (d < best) { best = d; flip_at = j; }
+      }
+      if (flip_at >= 0) break;
+    }
+    if (flip_at < 0) return false;
+    flips_.push_back({poly_[(flip_at + k - 1) % k], poly_[flip_at], poly_[(flip_at + 1) % k]});
+    poly_.erase(poly_.begin() + flip_at);
+  }
+}
+
+// Simulates the collapse of src onto dst: fills the work area and gives delta, the change of
+// the squared total cost. Returns false when the collapse is not possible or not within tolerance.
+bool Engine::simulate_collapse(int src, int dst, double& delta) {
+  ++stats_.simulations;
+  collect_star(vh_[src], star_);
+  const int k = static_cast<int>(star_.ring.size());
+  poly_.resize(k);
+  int j = -1;
+  for (int i = 0; i < k; ++i) {
+    poly_[i] = star_.ring[i]->info();
+    if (poly_[i] == dst) j = i;
+  }
+  if (j < 0) return false;
+  // The points and the old cost of every edge of the star.
+  collected_.clear();
+  double old_cost = 0;
+  region_.clear();
+  for (int i = 0; i < k; ++i) {
+    FaceHandle f = star_.faces[i];
+    const int c = star_.at[i];
+    for (int r : {f->info()[Triangulation::cw(c)], f->info()[c]}) {
+      old_cost += records_[r].cost();
+      for (int s = records_[r].head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+    }
+    region_.push_back({poly_[i], poly_[(i + 1) % k], f->info()[c]});
+  }
+  flips_.clear();
+  if (!make_collapsible(src, dst)) {
+    ++stats_.blocked;
+    return false;
+  }
+  // The new triangles: those the flips left outside, then the fan from dst.
+  triangles_.clear();
+  for (const auto& t : flips_) {
+    triangles_.push_back({{vh_[t[0]], vh_[t[1]], vh_[t[2]]}});
+    region_.push_back({t[0], t[2], -1});  // the chord the flip created
+  }
+  const int m = static_cast<int>(poly_.size());
+  int jd = static_cast<int>(std::find(poly_.begin(), poly_.end(), dst) - poly_.begin());
+  for (int i = 0; i < m; ++i) {
+    const int a = poly_[i], b = poly_[(i + 1) % m];
+    if (a != dst && b != dst) triangles_.push_back({{vh_[dst], vh_[a], vh_[b]}});
+    if (i != jd && i != (jd + 1) % m && i != (jd + m - 1) % m) region_.push_back({dst, a, -1});
+  }
+  bool ok = true;
+  const double new_cost = evaluate_region(ok);
+  if (!ok) {
+    ++stats_.tolerance_rejections;
+    return false;
+  }
+  delta = new_cost - old_cost;
+  return true;
+}
+
+bool Engine::apply_collapse(int src, int dst) {
+  double delta;
+  if (!simulate_collapse(src, dst, delta)) return false;
+  // Before the star goes: the vertices whose best collapse this may change (Fig. 3.4, right),
+  // that is dst, the ring, and the vertices beyond the ring edges; and the old spokes' records.
+  collect_affected(src);
+  dead_records_.clear();
+  for (size_t i = 0; i < star_.faces.size(); ++i)
+    dead_records_.push_back(star_.faces[i]->info()[Triangulation::cw(star_.at[i])]);
+  auto record_for = [&](VertexHandle a, VertexHandle b) {
+    const int ia = a->info(), ib = b->info();
+    for (RegionEdge& e : region_)
+      if ((e.a == ia && e.b == ib) || (e.a == ib && e.b == ia)) {
+        if (e.record < 0) e.record = new_record(e.a, e.b);
+        return e.record;
+      }
+    throw std::logic_error("otvec: apply_collapse: a new edge is missing from the region");
+  };
+  replace_star(dt_.tds(), vh_[src], star_, triangles_, record_for);
+  for (int r : dead_records_) free_record(r);
+  for (RegionEdge& e : region_)
+    if (e.record < 0) throw std::logic_error("otvec: apply_collapse: a region edge is in no triangle");
+  commit_region();
+  stats_.flips += flips_.size();
+  ++stats_.collapses;
+  alive_[src] = 0;
+  vh_[src] = VertexHandle();
+  const int p = dense_pos_[src];
+  dense_[p] = dense_.back();
+  dense_pos_[dense_[p]] = p;
+  dense_.pop_back();
+  dense_pos_[src] = -1;
+  if (exhaustive_) heap_.remove(src);
+  return true;
+}
+
+// --- Relocation (Sec. 3.4) ---------------------------------------------------------------------
+
+// v* minimizing the normal cost of v's star under the current assignment (closed form of Sec. 3.4).
+bool Engine::optimal_position(int v, Vec2& out) {
+  const Point pv = pos(v);
+  double nx = 0, ny = 0, den = 0;
+  for (size_t i = 0; i < star_.faces.size(); ++i) {
+    const int r = star_.faces[i]->info()[Triangulation::cw(star_.at[i])];  // spoke (v, ring[i])
+    const EdgeRecord& rec = records_[r];
+    const int b = star_.ring[i]->info();
+    const Point pb = pos(b);
+    for (int s = rec.head; s >= 0; s = samples_[s].next) {
+      const Sample& q = samples_[s];
+      if (!rec.solid) {
+        // Points sent to v: Eq. 2.3.
+        if (is_pin(b) || distance2(q.x, q.y, pv) <= distance2(q.x, q.y, pb)) {
+          nx += q.m * q.x; ny += q.m * q.y; den += q.m;
+        }
+        continue;
+      }
+      // q's projection is (1 - lambda) v + lambda b.
+      const double ex = pb.x() - pv.x(), ey = pb.y() - pv.y();
+      const double len2 = ex * ex + ey * ey;
+      double lambda = len2 > 0 ? ((q.x - pv.x()) * ex + (q.y - pv.y()) * ey) / len2 : 0;
+      lambda = std::clamp(lambda, 0.0, 1.0);
+      const double w = q.m * (1 - lambda);
+      nx += w * (q.x - lambda * pb.x());
+      ny += w * (q.y - lambda * pb.y());
+      den += w * (1 - lambda);
+    }
+  }
+  if (!(den > 0)) return false;
+  out = {nx / den, ny / den};
+  return std::isfinite(out.x) && std::isfinite(out.y);
+}
+
+// Moves v to v* when v* is in the kernel of its ring and the star's cost goes down; reassigns
+// the star's points afterwards (Sec. 3.4).
+bool Engine::relocate(int v) {
+  if (is_pin(v) || !alive_[v]) return false;
+  collect_star(vh_[v], star_);
+  Vec2 target;
+  if (!optimal_position(v, target)) return false;
+  const Point old = pos(v), moved(target.x, target.y);
+  if (moved == old) return false;
+  const int k = static_cast<int>(star_.ring.size());
+  for (int i = 0; i < k; ++i)
+    if (!is_ccw(moved, star_.ring[i]->point(), star_.ring[(i + 1) % k]->point())) return false;
+  collected_.clear();
+  region_.clear();
+  double old_cost = 0;
+  for (int i = 0; i < k; ++i) {
+    FaceHandle f = star_.faces[i];
+    const int c = star_.at[i];
+    const int spoke = f->info()[Triangulation::cw(c)], ring = f->info()[c];
+    for (int r : {spoke, ring}) {
+      old_cost += records_[r].cost();
+      for (int s = records_[r].head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+    }
+    region_.push_back({v, star_.ring[i]->info(), spoke});
+    region_.push_back({star_.ring[i]->info(), star_.ring[(i + 1) % k]->info(), ring});
+  }
+  vh_[v]->set_point(moved);
+  bool ok = true;
+  const double new_cost = evaluate_region(ok);
+  if (!(new_cost < old_cost) || !ok) {
+    vh_[v]->set_point(old);
+    return false;
+  }
+  commit_region();
+  ++stats_.relocations;
+  return true;
+}
+
+// --- Queues (Sec. 3.3 and 3.6.2) ---------------------------------------------------------------
+
+// A random half-edge from an alive vertex to a neighbour that is not a pin.
+bool Engine::pick_random(int& src, int& dst) {
+  if (dense_.empty()) return false;
+  for (int tries = 0; tries < 8; ++tries) {
+    std::uniform_int_distribution<size_t> pv(0, dense_.size() - 1);
+    src = dense_[pv(rng_)];
+    collect_star(vh_[src], star_);
+    std::uniform_int_distribution<size_t> pn(0, star_.ring.size() - 1);
+    dst = star_.ring[pn(rng_)]->info();
+    if (!is_pin(dst)) return true;
+  }
+  return false;
+}
+
+// Re-evaluates the best collapse out of v for the exhaustive queue.
+void Engine::update_vertex(int v) {
+  if (is_pin(v) || !alive_[v]) return;
+  collect_star(vh_[v], star_);
+  std::vector<int> neighbours;  // small; star_ is overwritten by the simulations
+  neighbours.reserve(star_.ring.size());
+  for (VertexHandle w : star_.ring)
+    if (!is_pin(w->info())) neighbours.push_back(w->info());
+  double best = kInf;
+  int best_w = -1;
+  for (int w : neighbours) {
+    double delta;
+    if (simulate_collapse(v, w, delta) && delta < best) { best = delta; best_w = w; }
+  }
+  if (best_w < 0) {
+    heap_.remove(v);
+    return;
+  }
+  best_target_[v] = best_w;
+  heap_.set(v, best);
+}
+
+// Collects into affected_ the vertices whose best collapse may change with the star of
+// `center` (which must be in star_): center, its ring and the vertices beyond its ring edges.
+void Engine::collect_affected(int center) {
+  affected_.clear();
+  if (++stamp_now_ == 0) { std::fill(stamp_.begin(), stamp_.end(), 0); stamp_now_ = 1; }
+  auto add = [&](VertexHandle w) {
+    const int id = w->info();
+    if (id < 4 || !alive_[id] || stamp_[id] == stamp_now_) return;
+    stamp_[id] = stamp_now_;
+    affected_.push_back(id);
+  };
+  if (alive_[center] && stamp_[center] != stamp_now_ && center >= 4) {
+    stamp_[center] = stamp_now_;
+    affected_.push_back(center);
+  }
+  for (size_t i = 0; i < star_.faces.size(); ++i) {
+    add(star_.ring[i]);
+    FaceHandle o = star_.faces[i]->neighbor(star_.at[i]);
+    add(o->vertex(o->index(star_.faces[i])));
+  }
+}
+
+void Engine::switch_to_exhaustive() {
+  exhaustive_ = true;
+  heap_.resize(vh_.size());
+  for (int v : std::vector<int>(dense_)) update_vertex(v);
+}
+
+bool Engine::relocation_active() const {
+  if (opt_.relocate_every_step) return true;
+  if (opt_.relocation_steps == 0) return false;
+  if (target_ > 0) return dense_.size() <= target_ + opt_.relocation_steps;
+  return exhaustive_;
+}
+
+// --- The run --------------------------------------------------------------------------------
+
+ReconstructResult Engine::run() {
+  ReconstructResult out;
+  auto t0 = Clock::now();
+  build_initial_triangulation();
+  stats_.seconds_triangulate = seconds_since(t0);
+
+  // Levels, coarsest last; the target is the smallest count asked for.
+  std::vector<size_t> levels = opt_.levels;
+  if (opt_.target_vertices > 0) levels.push_back(opt_.target_vertices);
+  target_ = levels.empty() ? 0 : *std::min_element(levels.begin(), levels.end());
+  std::vector<size_t> pending(opt_.levels.begin(), opt_.levels.end());
+  std::sort(pending.begin(), pending.end(), std::greater<>());
+  pending.erase(std::unique(pending.begin(), pending.end()), pending.end());
+  std::vector<std::pair<size_t, Reconstruction>> snapshots;
+  const size_t stop_at = opt_.target_vertices;  // 0: until no collapse is within tolerance
+
+  auto t1 = Clock::now();
+  const size_t initial = dense_.size();
+  const size_t expected = initial > stop_at ? initial - stop_at : 0;
+  auto take_levels = [&]() {
+    while (!pending.empty() && dense_.size() <= pending.front()) {
+      auto te = Clock::now();
+      snapshots.push_back({pending.front(), extract(pending.front())});
+      stats_.seconds_extract += seconds_since(te);
+      pending.erase(pending.begin());
+    }
+  };
+  take_levels();
+  if (opt_.sample_size == 0 || (target_ > 0 && dense_.size() <= 5 * target_)) switch_to_exhaustive();
+  int failed_rounds = 0;
+  size_t next_report = 0;
+  std::vector<int> ring_ids, todo;
+  while (dense_.size() > stop_at) {
+    int src = -1, dst = -1;
+    if (!exhaustive_) {
+      double best = kInf;
+      for (size_t s = 0; s < opt_.sample_size; ++s) {
+        int u, w;
+        if (!pick_random(u, w)) continue;
+        double delta;
+        if (simulate_collapse(u, w, delta) && delta < best) { best = delta; src = u; dst = w; }
+      }
+      if (src < 0) {
+        if (++failed_rounds >= 4) switch_to_exhaustive();
+        continue;
+      }
+      failed_rounds = 0;
+    } else {
+      if (heap_.empty()) break;
+      src = heap_.top();
+      dst = best_target_[src];
+    }
+    if (!apply_collapse(src, dst)) {
+      // A stale choice (only the exhaustive queue can hold one): evaluate it again.
+      if (exhaustive_) update_vertex(src);
+      continue;
+    }
+    // The vertices of the old ring are N_{i,1}; their neighbourhoods make the update stencil.
+    ring_ids.clear();
+    for (VertexHandle w : star_.ring) ring_ids.push_back(w->info());
+    if (exhaustive_) {
+      todo.assign(affected_.begin(), affected_.end());
+      for (int v : todo) update_vertex(v);
+    }
+    if (relocation_active()) {
+      for (int v : ring_ids) {
+        if (relocate(v) && exhaustive_) {
+          collect_affected(v);
+          todo.assign(affected_.begin(), affected_.end());
+          for (int u : todo) update_vertex(u);
+        }
+      }
+    }
+    if (opt_.validate) check_validity();
+    if (!exhaustive_ && target_ > 0 && dense_.size() <= 5 * target_) switch_to_exhaustive();
+    take_levels();
+    if (opt_.progress && stats_.collapses >= next_report) {
+      opt_.progress(stats_.collapses, expected);
+      next_report = stats_.collapses + std::max<size_t>(1, expected / 200);
+    }
+  }
+  if (opt_.progress) opt_.progress(stats_.collapses, expected);
+  stats_.seconds_simplify = seconds_since(t1);
+
+  auto te = Clock::now();
+  out.result = extract(opt_.target_vertices);
+  out.result.complete = dense_.size() <= opt_.target_vertices || opt_.target_vertices == 0;
+  for (size_t level : opt_.levels) {
+    auto it = std::find_if(snapshots.begin(), snapshots.end(), [&](const auto& s) { return s.first == level; });
+    if (it != snapshots.end()) {
+      out.levels.push_back(it->second);
+    } else {
+      Reconstruction r = extract(level);
+      r.complete = false;
+      out.levels.push_back(std::move(r));
+    }
+  }
+  stats_.seconds_extract += seconds_since(te);
+  out.stats = stats_;
+  return out;
+}
+
+// --- Results (Sec. 3.5) ------------------------------------------------------------------------
+
+Reconstruction Engine::extract(size_t target) const {
+  Reconstruction res;
+  res.target = target;
+  res.total_mass = total_mass_;
+  std::vector<int> index(vh_.size(), -1);
+  for (int v : dense_) {
+    index[v] = static_cast<int>(res.vertices.size());
+    res.vertices.push_back({pos(v).x(), pos(v).y()});
+  }
+  res.vertex_mass.assign(res.vertices.size(), 0);
+  double normal = 0, tangential = 0;
+  std::vector<int> degree(res.vertices.size(), 0);
+  for (const EdgeRecord& rec : records_) {
+    if (!rec.used) continue;
+    if (rec.solid) {
+      normal += rec.normal;
+      tangential += rec.tangential;
+      ResultEdge e;
+      e.a = index[rec.a];
+      e.b = index[rec.b];
+      e.mass = rec.mass;
+      e.normal = rec.normal;
+      e.tangential = rec.tangential;
+      e.width = rec.width;
+      const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pos(rec.a), pos(rec.b))));
+      e.relevance = relevance(EdgeCost{rec.mass, rec.normal, rec.tangential, rec.width}, len);
+      if (e.relevance < opt_.relevance) {
+        res.filtered_edges.push_back(e);
+      } else {
+        res.edges.push_back(e);
+        degree[e.a]++;
+        degree[e.b]++;
+      }
+      continue;
+    }
+    normal += rec.endpoint;
+    if (rec.head < 0) continue;
+    const Point pa = pos(rec.a), pb = pos(rec.b);
+    for (int s = rec.head; s >= 0; s = samples_[s].next) {
+      const Sample& q = samples_[s];
+      const double da = is_pin(rec.a) ? kInf : distance2(q.x, q.y, pa);
+      const double db = is_pin(rec.b) ? kInf : distance2(q.x, q.y, pb);
+      res.vertex_mass[index[da <= db ? rec.a : rec.b]] += q.m;
+    }
+  }
+  for (size_t v = 0; v < res.vertices.size(); ++v)
+    if (res.vertex_mass[v] > 0 && degree[v] == 0) res.isolated.push_back({res.vertices[v], res.vertex_mass[v]});
+  res.normal_cost = std::sqrt(normal);
+  res.tangential_cost = std::sqrt(tangential);
+  res.cost = std::sqrt(normal + tangential);
+  res.complete = dense_.size() <= target || target == 0;
+  if (opt_.keep_triangulation) {
+    for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
+      const int r = e->first->info()[e->second];
+      if (r >= 0 && records_[r].solid) continue;
+      const Point a = e->first->vertex(Triangulation::ccw(e->second))->point();
+      const Point b = e->first->vertex(Triangulation::cw(e->second))->point();
+      res.ghost_edges.push_back({{a.x(), a.y()}, {b.x(), b.y()}});
+    }
+  }
+  return res;
+}
+
+void Engine::check_validity() const {
+  const Triangulation& t = dt_;
+  if (!t.is_valid()) throw std::logic_error("otvec: the triangulation is no longer valid");
+  for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f)
+    if (!is_ccw(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()))
+      throw std::logic_error("otvec: a face is not counterclockwise");
+}
+
+} // namespace otvec::detail

@@ -1,0 +1,120 @@
+#pragma once
+// The transport-simplification engine (thesis chapter 3): a triangulation, a point-to-simplex
+// assignment kept on its edges, and greedy half-edge collapses ordered by transport cost.
+
+#include "otvec/reconstruct.h"
+#include "transport/indexed_heap.h"
+#include "transport/triangulation.h"
+
+#include <random>
+#include <vector>
+
+namespace otvec::detail {
+
+// An input point (coincident ones merged), threaded on the list of the edge it is assigned to.
+struct Sample {
+  double x, y, m;
+  int next;
+};
+
+// What an edge of the triangulation carries: its points and the plan of Sec. 2.4 for them.
+struct EdgeRecord {
+  int head = -1;   // first sample on this edge, -1 when none
+  int count = 0;
+  int a = -1, b = -1;  // vertex ids
+  double mass = 0, normal = 0, tangential = 0, endpoint = 0, width = 0;
+  bool solid = false;
+  bool used = false;
+  double cost() const { return solid ? normal + tangential : endpoint; }
+};
+
+// An edge of a region being re-triangulated, and the samples the simulation gives it.
+struct RegionEdge {
+  int a, b;        // vertex ids
+  int record;      // existing record, or -1 for a new edge
+  int first = 0;   // its samples: bucket_[first, first + count)
+  int count = 0;
+  EdgePlan plan = {};
+};
+
+class Engine {
+public:
+  Engine(const std::vector<WeightedPoint>& points, const ReconstructOptions& options);
+  ReconstructResult run();
+
+private:
+  // --- set-up (Sec. 3.2, 3.6.1)
+  void build_initial_triangulation();
+  int new_record(int a, int b);
+  void free_record(int r);
+  void assign_to_record(int sample, int record);
+  void refresh_record(int r);
+
+  // --- costs of one edge, and of a region (Sec. 2.3-2.4)
+  EdgePlan plan_edge(int a, int b, const int* samples, int n);
+  double evaluate_region(bool& within_tolerance);
+  void commit_region();
+
+  // --- collapse (Sec. 3.3, 3.3.1)
+  bool simulate_collapse(int src, int dst, double& delta);
+  bool make_collapsible(int src, int dst);
+  bool apply_collapse(int src, int dst);
+
+  // --- relocation (Sec. 3.4)
+  bool relocate(int v);
+  bool optimal_position(int v, Vec2& out);
+
+  // --- queues (Sec. 3.3, 3.6.2)
+  bool pick_random(int& src, int& dst);
+  void update_vertex(int v);
+  void collect_affected(int center_or_minus1);
+  void switch_to_exhaustive();
+  bool is_pin(int v) const { return v < 4; }
+  Point pos(int v) const { return vh_[v]->point(); }
+  bool relocation_active() const;
+
+  // --- results (Sec. 3.5)
+  Reconstruction extract(size_t target) const;
+  void check_validity() const;
+
+  ReconstructOptions opt_;
+  std::vector<Sample> samples_;
+  double total_mass_ = 0;
+  size_t input_points_ = 0;
+
+  Delaunay dt_;
+  std::vector<VertexHandle> vh_;  // by vertex id; ids 0-3 are the pins
+  std::vector<char> alive_;
+  std::vector<int> dense_;        // alive non-pin vertex ids, for random picks
+  std::vector<int> dense_pos_;
+  std::vector<EdgeRecord> records_;
+  std::vector<int> free_records_;
+
+  std::mt19937_64 rng_;
+  IndexedHeap heap_;
+  std::vector<int> best_target_;
+  bool exhaustive_ = false;
+  size_t target_ = 0;
+
+  // Work area of the last simulation (no allocation once warmed up).
+  Star star_;
+  std::vector<int> poly_;                     // ring after flips
+  std::vector<std::array<int, 3>> flips_;     // triangles left outside by flips
+  std::vector<int> collected_;                // samples to reassign
+  std::vector<int> assign_;                   // region edge of each collected sample
+  std::vector<int> bucket_;                   // collected samples grouped by region edge
+  std::vector<RegionEdge> region_;
+  std::vector<NewTriangle> triangles_;
+  std::vector<EdgeSample> edge_samples_;
+  std::vector<Atom1d> atoms_;
+  std::vector<int> affected_;
+  std::vector<int> dead_records_;
+  std::vector<unsigned> stamp_;
+  unsigned stamp_now_ = 0;
+  struct Blocking { int index; double d; };
+  std::vector<Blocking> blocking_;
+
+  ReconstructStats stats_;
+};
+
+} // namespace otvec::detail

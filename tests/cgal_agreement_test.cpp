@@ -1,0 +1,68 @@
+// otvec's engine against CGAL's Optimal_transportation_reconstruction_2 on the same inputs.
+#include "helpers.h"
+#include "otvec/cgal_baseline.h"
+#include "otvec/reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+using namespace otvec;
+using namespace otvec::test;
+
+namespace {
+
+struct Shape {
+  std::string name;
+  std::vector<WeightedPoint> points;
+  size_t target;
+};
+
+std::vector<Shape> shapes() {
+  std::vector<Shape> out;
+  auto star = sample_polyline(star_corners(5, 10, 4, {0, 0}), true, 1500);
+  add_noise(star, 0.15, 1);
+  out.push_back({"noisy star", star, 10});
+  auto skyline = sample_polyline({{0, 0}, {0, 8}, {4, 8}, {4, 12}, {9, 12}, {9, 5}, {14, 5}, {14, 0}}, false, 1200);
+  add_noise(skyline, 0.1, 2);
+  add_outliers(skyline, 80, -2, -2, 16, 14, 3);
+  out.push_back({"skyline with outliers", skyline, 8});
+  auto cross = sample_polyline({{-10, -10}, {10, 10}}, false, 500);
+  auto other = sample_polyline({{-10, 10}, {10, -10}}, false, 500);
+  cross.insert(cross.end(), other.begin(), other.end());
+  add_noise(cross, 0.2, 4);
+  out.push_back({"crossing lines", cross, 5});
+  auto square = sample_polyline({{0, 0}, {10, 0}, {10, 10}, {0, 10}}, true, 800);
+  add_noise(square, 0.3, 5);
+  out.push_back({"noisy square", square, 4});
+  return out;
+}
+
+} // namespace
+
+// Our total transport cost is no worse than CGAL's (a few percent of slack for random choices),
+// with the multiple-choice queue and with the exhaustive one.
+TEST(CgalAgreement, CostNoWorseThanCgal) {
+  for (size_t sample : {size_t(10), size_t(0)}) {
+    std::vector<double> ratios;
+    for (const Shape& s : shapes()) {
+      ReconstructOptions o;
+      o.target_vertices = s.target;
+      o.sample_size = sample;
+      o.seed = 3;
+      const ReconstructResult ours = reconstruct(s.points, o);
+      const ReconstructResult theirs = reconstruct_with_cgal(s.points, o);
+      EXPECT_EQ(ours.result.vertices.size(), theirs.result.vertices.size()) << s.name;
+      const double ratio = ours.result.cost / theirs.result.cost;
+      ratios.push_back(ratio);
+      std::printf("[ cost ] %-22s sample %2zu: otvec %.4f  cgal %.4f  ratio %.3f  edges %zu / %zu\n", s.name.c_str(),
+                  sample, ours.result.cost, theirs.result.cost, ratio, ours.result.edges.size(),
+                  theirs.result.edges.size());
+      EXPECT_LE(ratio, 1.10) << s.name;
+    }
+    std::sort(ratios.begin(), ratios.end());
+    EXPECT_LE(ratios[ratios.size() / 2], 1.03) << "median ratio, sample " << sample;
+  }
+}

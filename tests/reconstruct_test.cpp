@@ -1,0 +1,244 @@
+// The transport-simplification engine on inputs whose answer is known (thesis chapter 3).
+#include "helpers.h"
+#include "otvec/errors.h"
+#include "otvec/reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace otvec;
+using namespace otvec::test;
+
+namespace {
+
+ReconstructOptions target(size_t n, uint64_t seed = 1) {
+  ReconstructOptions o;
+  o.target_vertices = n;
+  o.seed = seed;
+  return o;
+}
+
+double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// Distance from each expected corner to the nearest vertex of the result.
+double worst_corner_error(const Reconstruction& r, const std::vector<Vec2>& corners) {
+  double worst = 0;
+  for (Vec2 c : corners) {
+    double best = 1e300;
+    for (Vec2 v : r.vertices) best = std::min(best, distance(c, v));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// Are the result's edges exactly the polygon's sides (each corner matched to one vertex)?
+void expect_polygon(const Reconstruction& r, const std::vector<Vec2>& corners, double tol) {
+  ASSERT_EQ(r.vertices.size(), corners.size());
+  ASSERT_EQ(r.edges.size(), corners.size());
+  std::vector<int> match(corners.size(), -1);
+  for (size_t i = 0; i < corners.size(); ++i) {
+    for (size_t v = 0; v < r.vertices.size(); ++v)
+      if (distance(corners[i], r.vertices[v]) < tol) match[i] = static_cast<int>(v);
+    ASSERT_GE(match[i], 0) << "corner " << i << " not found";
+  }
+  for (size_t i = 0; i < corners.size(); ++i) {
+    const int a = match[i], b = match[(i + 1) % corners.size()];
+    const bool found = std::any_of(r.edges.begin(), r.edges.end(), [&](const ResultEdge& e) {
+      return (e.a == a && e.b == b) || (e.a == b && e.b == a);
+    });
+    EXPECT_TRUE(found) << "side " << i << " missing";
+  }
+  EXPECT_TRUE(r.isolated.empty());
+}
+
+} // namespace
+
+// Noise-free square, triangle and star reduce to exactly their sides, corners in place.
+TEST(Reconstruct, RecoversNoiseFreePolygons) {
+  const std::vector<std::vector<Vec2>> shapes = {
+      {{0, 0}, {10, 0}, {10, 10}, {0, 10}},
+      {{0, 0}, {12, 1}, {5, 9}},
+      star_corners(5, 10, 4, {0, 0}),
+  };
+  for (size_t k = 0; k < shapes.size(); ++k) {
+    const auto& corners = shapes[k];
+    const auto points = sample_polyline(corners, true, 100 * static_cast<int>(corners.size()));
+    ReconstructOptions o = target(corners.size());
+    o.validate = true;
+    const ReconstructResult res = reconstruct(points, o);
+    SCOPED_TRACE("shape " + std::to_string(k));
+    const double side = distance(corners[0], corners[1]);
+    expect_polygon(res.result, corners, 0.02 * side);
+    EXPECT_NEAR(result_mass(res.result), static_cast<double>(points.size()), 1e-9 * points.size());
+  }
+}
+
+// An open L keeps both of its free endpoints.
+TEST(Reconstruct, KeepsTheEndpointsOfAnOpenCurve) {
+  const std::vector<Vec2> l = {{0, 10}, {0, 0}, {15, 0}};
+  const auto points = sample_polyline(l, false, 250);
+  const ReconstructResult res = reconstruct(points, target(3));
+  EXPECT_LT(worst_corner_error(res.result, l), 0.3);
+  EXPECT_EQ(res.result.edges.size(), 2u);
+  const auto d = degrees(res.result);
+  EXPECT_EQ(std::count(d.begin(), d.end(), 1), 2);
+}
+
+// Two crossing noisy segments meet at one vertex of degree 4 near their intersection.
+TEST(Reconstruct, CrossingSegmentsMakeAJunction) {
+  auto points = sample_polyline({{-10, -10}, {10, 10}}, false, 400);
+  auto other = sample_polyline({{-10, 10}, {10, -10}}, false, 400);
+  points.insert(points.end(), other.begin(), other.end());
+  add_noise(points, 0.1, 3);
+  const ReconstructResult res = reconstruct(points, target(5));
+  const auto d = degrees(res.result);
+  int hub = -1;
+  for (size_t v = 0; v < d.size(); ++v)
+    if (d[v] == 4) hub = static_cast<int>(v);
+  ASSERT_GE(hub, 0);
+  EXPECT_LT(distance(res.result.vertices[hub], {0, 0}), 0.5);
+  EXPECT_EQ(res.result.edges.size(), 4u);
+}
+
+// Dense clusters with nothing between them come out as isolated vertices with their mass.
+TEST(Reconstruct, SeparateClustersAreIsolatedVertices) {
+  std::vector<WeightedPoint> points;
+  const Vec2 centres[3] = {{0, 0}, {50, 0}, {20, 40}};
+  for (int c = 0; c < 3; ++c) {
+    std::vector<WeightedPoint> blob(60, WeightedPoint{centres[c].x, centres[c].y, 1});
+    add_noise(blob, 0.3, 10 + c);
+    points.insert(points.end(), blob.begin(), blob.end());
+  }
+  const ReconstructResult res = reconstruct(points, target(3));
+  EXPECT_TRUE(res.result.edges.empty());
+  ASSERT_EQ(res.result.isolated.size(), 3u);
+  for (const IsolatedVertex& v : res.result.isolated) EXPECT_NEAR(v.mass, 60, 1e-9);
+  for (Vec2 c : centres) {
+    double best = 1e300;
+    for (const IsolatedVertex& v : res.result.isolated) best = std::min(best, distance(c, v.position));
+    EXPECT_LT(best, 0.3);
+  }
+}
+
+// Every output is an embedding, the triangulation stays valid, mass is conserved: on noisy
+// shapes with outliers, for several seeds, with both queues.
+TEST(Reconstruct, OutputIsAnEmbeddingOnNoisyInputs) {
+  int runs = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    auto points = sample_polyline(star_corners(5, 10, 4, {0, 0}), true, 500);
+    add_noise(points, 0.3, seed);
+    add_outliers(points, 60, -12, -12, 12, 12, seed + 100);
+    for (size_t sample : {size_t(0), size_t(10)}) {
+      ReconstructOptions o = target(10 + seed * 5, seed);
+      o.sample_size = sample;
+      o.validate = true;
+      const ReconstructResult res = reconstruct(points, o);
+      EXPECT_FALSE(has_crossing_edges(res.result)) << "seed " << seed;
+      EXPECT_NEAR(result_mass(res.result), static_cast<double>(points.size()), 1e-9 * points.size());
+      EXPECT_EQ(res.result.vertices.size(), o.target_vertices);
+      EXPECT_TRUE(std::isfinite(res.result.cost));
+      ++runs;
+    }
+  }
+  EXPECT_EQ(runs, 8);
+}
+
+// The same seed gives the same result; another seed may not.
+TEST(Reconstruct, SameSeedSameResult) {
+  auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 800);
+  add_noise(points, 0.2, 5);
+  const ReconstructResult a = reconstruct(points, target(12, 42)), b = reconstruct(points, target(12, 42));
+  ASSERT_EQ(a.result.vertices.size(), b.result.vertices.size());
+  for (size_t i = 0; i < a.result.vertices.size(); ++i) {
+    EXPECT_EQ(a.result.vertices[i].x, b.result.vertices[i].x);
+    EXPECT_EQ(a.result.vertices[i].y, b.result.vertices[i].y);
+  }
+  EXPECT_EQ(a.result.cost, b.result.cost);
+  EXPECT_EQ(a.result.edges.size(), b.result.edges.size());
+}
+
+// Levels of detail: one run, results at each count, coarser ones costlier.
+TEST(Reconstruct, LevelsOfDetailFromOneRun) {
+  auto points = sample_polyline(star_corners(5, 10, 4, {0, 0}), true, 1000);
+  add_noise(points, 0.1, 6);
+  ReconstructOptions o = target(10);
+  o.levels = {200, 40};
+  const ReconstructResult res = reconstruct(points, o);
+  ASSERT_EQ(res.levels.size(), 2u);
+  EXPECT_EQ(res.levels[0].vertices.size(), 200u);
+  EXPECT_EQ(res.levels[1].vertices.size(), 40u);
+  EXPECT_EQ(res.result.vertices.size(), 10u);
+  EXPECT_LE(res.levels[0].cost, res.levels[1].cost);
+  EXPECT_LE(res.levels[1].cost, res.result.cost);
+}
+
+// The tolerance stop keeps every simplex within the tolerance and stops by itself.
+TEST(Reconstruct, ToleranceBoundsEverySimplex) {
+  auto points = sample_polyline({{0, 0}, {30, 0}, {30, 20}, {0, 20}}, true, 2000);
+  add_noise(points, 0.05, 7);
+  ReconstructOptions o;
+  o.tolerance = 0.2;
+  const ReconstructResult res = reconstruct(points, o);
+  for (const ResultEdge& e : res.result.edges) EXPECT_LE(std::sqrt(e.normal / e.mass), 0.2 + 1e-9);
+  EXPECT_GE(res.result.vertices.size(), 4u);
+  EXPECT_LE(res.result.vertices.size(), 40u);
+  EXPECT_GT(res.stats.tolerance_rejections, 0u);
+}
+
+// Relevance filtering drops the weak edges of outliers but keeps the shape.
+TEST(Reconstruct, RelevanceFiltersOutlierEdges) {
+  auto points = sample_polyline({{0, 0}, {20, 0}, {20, 20}, {0, 20}}, true, 800);
+  add_outliers(points, 150, -5, -5, 25, 25, 8);
+  ReconstructOptions o = target(30);
+  o.relevance = 0;
+  const ReconstructResult all = reconstruct(points, o);
+  o.relevance = 50;
+  const ReconstructResult some = reconstruct(points, o);
+  EXPECT_LT(some.result.edges.size(), all.result.edges.size());
+  EXPECT_EQ(some.result.edges.size() + some.result.filtered_edges.size(), all.result.edges.size());
+  double kept = 0;
+  for (const ResultEdge& e : some.result.edges) kept += e.mass;
+  EXPECT_GT(kept, 0.7 * 800);
+}
+
+// Building T0 from a subset keeps every point's mass.
+TEST(Reconstruct, InitPointsKeepsAllMass) {
+  auto points = sample_polyline(star_corners(5, 10, 4, {0, 0}), true, 3000);
+  add_noise(points, 0.1, 9);
+  ReconstructOptions o = target(10);
+  o.init_points = 500;
+  const ReconstructResult res = reconstruct(points, o);
+  EXPECT_EQ(res.stats.initial_vertices, 500u);
+  EXPECT_NEAR(result_mass(res.result), 3000.0, 1e-9 * 3000);
+  EXPECT_EQ(res.result.vertices.size(), 10u);
+  EXPECT_LT(worst_corner_error(res.result, star_corners(5, 10, 4, {0, 0})), 1.0);
+}
+
+// Degenerate inputs have a defined outcome.
+TEST(Reconstruct, DegenerateInputs) {
+  EXPECT_THROW(reconstruct({}, target(3)), InvalidInput);
+  EXPECT_THROW(reconstruct({{0, 0, 1}}, ReconstructOptions{}), InvalidInput);
+  EXPECT_THROW(reconstruct({{0, NAN, 1}}, target(1)), InvalidInput);
+  EXPECT_THROW(reconstruct({{0, 0, 0}}, target(1)), InvalidInput);
+  // One point, and many copies of it: one isolated vertex with all the mass.
+  for (int n : {1, 50}) {
+    std::vector<WeightedPoint> same(n, WeightedPoint{3, 4, 2});
+    const ReconstructResult r = reconstruct(same, target(1));
+    ASSERT_EQ(r.result.isolated.size(), 1u);
+    EXPECT_DOUBLE_EQ(r.result.isolated[0].mass, 2.0 * n);
+    EXPECT_EQ(r.result.cost, 0);
+  }
+  // Fewer points than the target: nothing to collapse.
+  const ReconstructResult few = reconstruct({{0, 0, 1}, {1, 0, 1}}, target(10));
+  EXPECT_EQ(few.result.vertices.size(), 2u);
+  // All points on one line: a segment.
+  std::vector<WeightedPoint> line;
+  for (int i = 0; i <= 100; ++i) line.push_back({i * 0.1, 0, 1});
+  ReconstructOptions o = target(2);
+  o.validate = true;
+  const ReconstructResult seg = reconstruct(line, o);
+  ASSERT_EQ(seg.result.edges.size(), 1u);
+  EXPECT_NEAR(seg.result.edges[0].mass, 101, 1e-9);
+}
