@@ -37,6 +37,12 @@ add_library(otvec
   src/transport/engine.cpp
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp
+  src/raster/image_points.cpp
+  src/export/polylines.cpp
+  src/export/page.cpp
+  src/export/safe_file.cpp
+  src/export/line_art_writer.cpp
+  src/export/data_writers.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 set_target_properties(otvec PROPERTIES EXPORT_NAME otvec)
@@ -45,7 +51,7 @@ target_include_directories(otvec PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
-target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO)
+target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)
@@ -53,6 +59,7 @@ if(OTVEC_BUILD_TOOLS)
   add_executable(otvec_cli tools/otvec_main.cpp)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
+  target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
   target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json)
   install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

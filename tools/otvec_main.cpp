@@ -1,36 +1,492 @@
-// otvec: the command line.
+// otvec: the command line. Maps arguments onto the library's options, runs the pipeline
+// input -> points -> reconstruction -> exporters for each input, and reports.
+//
+// Exit codes: 0 success, 1 usage error, 2 bad input, 3 output failure.
+#include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
+#include "otvec/export.h"
 #include "otvec/point_set.h"
+#include "otvec/polylines.h"
+#include "otvec/raster.h"
 #include "otvec/reconstruct.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <random>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#ifndef OTVEC_VERSION
+#define OTVEC_VERSION "unknown"
+#endif
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+enum Exit { kOk = 0, kUsage = 1, kBadInput = 2, kOutput = 3 };
+
+struct Settings {
+  std::vector<std::string> inputs;
+  std::vector<std::string> outputs;
+  std::vector<std::string> formats;
+  std::string out_dir;
+  // engine
+  size_t vertices = 0;
+  double tolerance = -1;
+  std::vector<size_t> levels;
+  size_t relocation = 100;
+  size_t sample = 10;
+  size_t init_points = 0;
+  double relevance = -1;
+  uint64_t seed = 1;
+  std::string engine = "otvec";
+  std::string width_model = "auto";
+  double max_width = -1;
+  // front end
+  std::string mode = "gray";
+  bool invert = false;
+  bool no_invert = false;
+  std::string threshold = "otsu";
+  bool binary = false;
+  double blur = 0;
+  bool scharr = false;
+  double flatten = 0;
+  size_t max_points = 0;
+  std::string crop;
+  double scale = 1;
+  uint64_t max_pixels = 400'000'000;
+  // exporter
+  std::string stroke_width = "auto";
+  std::string color = "#000000";
+  std::string background;
+  double dpi = 72;
+  bool debug_layer = false;
+  bool dots = false;
+  double min_dot_mass = -1;
+  // reporting
+  std::string stats;
+  bool quiet = false;
+  bool verbose = false;
+  int jobs = 0;
+};
+
+// An error that already knows its exit code and message.
+struct Failure {
+  int code;
+  std::string message;
+};
+
+std::mutex g_err_mutex;
+void say(const std::string& s) {
+  std::lock_guard<std::mutex> lock(g_err_mutex);
+  std::cerr << s << std::flush;
+}
+
+bool is_point_set_name(const std::string& path) {
+  if (path == "-") return true;
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".xy" || ext == ".xym" || ext == ".txt" || ext == ".csv";
+}
+
+otvec::PixelRect parse_crop(const std::string& s) {
+  otvec::PixelRect r;
+  char c1, c2, c3;
+  std::istringstream in(s);
+  if (!(in >> r.x >> c1 >> r.y >> c2 >> r.width >> c3 >> r.height) || c1 != ',' || c2 != ',' || c3 != ',' ||
+      !in.eof() || r.width <= 0 || r.height <= 0)
+    throw Failure{kUsage, "--crop '" + s + "': expected X,Y,W,H with W, H > 0"};
+  return r;
+}
+
+otvec::RasterOptions raster_options(const Settings& s) {
+  otvec::RasterOptions o;
+  o.mode = s.mode == "gradient" ? otvec::RasterMode::Gradient : otvec::RasterMode::Gray;
+  if (s.invert) o.polarity = otvec::Polarity::LightInk;
+  if (s.no_invert) o.polarity = otvec::Polarity::DarkInk;
+  if (s.threshold == "otsu") {
+    o.threshold_kind = otvec::ThresholdKind::Otsu;
+  } else if (s.threshold == "none") {
+    o.threshold_kind = otvec::ThresholdKind::None;
+  } else {
+    o.threshold_kind = otvec::ThresholdKind::Value;
+    try {
+      size_t used = 0;
+      o.threshold = std::stod(s.threshold, &used);
+      if (used != s.threshold.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw Failure{kUsage, "--threshold '" + s.threshold + "': expected a number in [0, 1], otsu or none"};
+    }
+    if (!(o.threshold >= 0 && o.threshold <= 1)) throw Failure{kUsage, "--threshold must be in [0, 1]"};
+  }
+  o.binary = s.binary;
+  o.blur = s.blur;
+  o.scharr = s.scharr;
+  o.background_radius = s.flatten;
+  o.max_points = s.max_points;
+  o.seed = s.seed;
+  if (!s.crop.empty()) o.crop = parse_crop(s.crop);
+  o.scale = s.scale;
+  o.max_pixels = s.max_pixels;
+  return o;
+}
+
+// The progress bar on stderr: stage names, then collapses done / to do, rate and ETA.
+struct Progress {
+  bool enabled = false;
+  std::string name;
+  Clock::time_point start;
+  void stage(const std::string& what) const {
+    if (enabled) say("\r\033[K" + name + ": " + what + "\n");
+  }
+  void bar(size_t done, size_t todo) const {
+    if (!enabled || todo == 0) return;
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    const double rate = t > 0 ? done / t : 0;
+    const double eta = rate > 0 ? (todo - std::min(done, todo)) / rate : 0;
+    const int width = 30;
+    const int fill = static_cast<int>(width * std::min(1.0, double(done) / todo));
+    char line[256];
+    std::snprintf(line, sizeof line, "\r\033[K%s: simplify [%s%s] %zu/%zu  %.0f/s  ETA %.0fs", name.c_str(),
+                  std::string(fill, '#').c_str(), std::string(width - fill, ' ').c_str(), done, todo, rate, eta);
+    say(line);
+  }
+};
+
+std::string with_level(const std::string& path, size_t level) {
+  fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + "-" + std::to_string(level) + p.extension().string())).string();
+}
+
+struct Job {
+  std::string input;
+  std::vector<std::pair<std::string, otvec::Format>> outputs;  // "-" is stdout
+};
+
+nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar) {
+  const auto t0 = Clock::now();
+  Progress progress;
+  progress.enabled = show_bar;
+  progress.name = job.input == "-" ? "stdin" : job.input;
+  // 1. Input -> points.
+  otvec::PointSet input;
+  bool image = false;
+  double threshold_used = 0;
+  try {
+    if (job.input == "-") {
+      input = otvec::read_point_set(std::cin, "stdin");
+    } else if (is_point_set_name(job.input)) {
+      input = otvec::read_point_set_file(job.input);
+    } else {
+      progress.stage("reading image");
+      otvec::RasterPoints rp = otvec::read_image_points(job.input, raster_options(s));
+      input = std::move(rp.points);
+      threshold_used = rp.threshold;
+      image = true;
+    }
+    if (!image && s.max_points > 0 && input.points.size() > s.max_points) {
+      // A seeded subset, as the raster front end does.
+      std::mt19937_64 rng(s.seed);
+      std::shuffle(input.points.begin(), input.points.end(), rng);
+      input.points.resize(s.max_points);
+    }
+  } catch (const otvec::IoError& e) {
+    throw Failure{kBadInput, e.what()};
+  } catch (const otvec::InvalidInput& e) {
+    throw Failure{kBadInput, e.what()};
+  }
+  const auto t1 = Clock::now();
+
+  // 2. Engine options, with the defaults of a tool that "just works".
+  otvec::ReconstructOptions eo;
+  eo.target_vertices = s.vertices;
+  eo.levels = s.levels;
+  eo.relocation_steps = s.relocation;
+  eo.sample_size = s.sample;
+  eo.init_points = s.init_points;
+  eo.seed = s.seed;
+  double diag = 0;
+  {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const auto& p : input.points) { x0 = std::min(x0, p.x); x1 = std::max(x1, p.x); y0 = std::min(y0, p.y); y1 = std::max(y1, p.y); }
+    diag = std::hypot(x1 - x0, y1 - y0);
+  }
+  if (s.tolerance >= 0) eo.tolerance = s.tolerance;
+  else if (s.vertices == 0) eo.tolerance = image ? 1.0 : std::max(1e-300, 0.004 * diag);
+  if (s.width_model == "none") eo.max_width = 0;
+  else if (s.max_width >= 0) eo.max_width = s.max_width;
+  else eo.max_width = image ? 40.0 : 0.0;
+  eo.relevance = s.relevance >= 0 ? s.relevance : 0;
+  if (show_bar) eo.progress = [&](size_t done, size_t todo) { progress.bar(done, todo); };
+  progress.start = Clock::now();
+  progress.stage(std::to_string(input.points.size()) + " points, reconstructing with " + s.engine);
+
+  otvec::ReconstructResult res;
+  try {
+    res = s.engine == "cgal" ? otvec::reconstruct_with_cgal(input.points, eo) : otvec::reconstruct(input.points, eo);
+  } catch (const otvec::InvalidInput& e) {
+    throw Failure{kBadInput, progress.name + ": " + e.what()};
+  }
+  if (show_bar) say("\n");
+  const auto t2 = Clock::now();
+
+  // 3. Exporters.
+  otvec::ExportOptions xo;
+  xo.auto_width = s.stroke_width == "auto";
+  if (!xo.auto_width) {
+    try {
+      xo.stroke_width = std::stod(s.stroke_width);
+    } catch (const std::exception&) {
+      throw Failure{kUsage, "--stroke-width '" + s.stroke_width + "': expected a number or auto"};
+    }
+  }
+  xo.color = s.color;
+  xo.background = s.background;
+  xo.dpi = s.dpi;
+  xo.debug_layer = s.debug_layer;
+  xo.draw_isolated = s.dots;
+  xo.min_isolated_mass = s.min_dot_mass >= 0 ? s.min_dot_mass : 0;
+  auto write_all = [&](const otvec::Reconstruction& r, size_t level) {
+    otvec::ExportInput in{r, input, job.input};
+    for (const auto& [path, format] : job.outputs) {
+      try {
+        if (path == "-") {
+          otvec::write_svg(std::cout, in, xo);
+          std::cout.flush();
+        } else {
+          otvec::write_result(level ? with_level(path, level) : path, format, in, xo);
+        }
+      } catch (const otvec::IoError& e) {
+        throw Failure{kOutput, e.what()};
+      } catch (const otvec::InvalidInput& e) {
+        throw Failure{kUsage, e.what()};
+      }
+    }
+  };
+  progress.stage("writing");
+  write_all(res.result, 0);
+  for (size_t i = 0; i < res.levels.size(); ++i) write_all(res.levels[i], s.levels[i]);
+  const auto t3 = Clock::now();
+
+  auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  const otvec::Reconstruction& r = res.result;
+  nlohmann::ordered_json j;
+  j["input"] = job.input;
+  j["points"] = input.points.size();
+  j["total_mass"] = input.total_mass();
+  j["vertices"] = r.vertices.size();
+  j["edges"] = r.edges.size();
+  j["isolated_vertices"] = r.isolated.size();
+  j["polylines"] = otvec::chain_polylines(r).size();
+  j["cost"] = r.cost;
+  j["normal_cost"] = r.normal_cost;
+  j["tangential_cost"] = r.tangential_cost;
+  j["complete"] = r.complete;
+  j["seconds"] = {{"load", secs(t0, t1)},
+                  {"triangulate", res.stats.seconds_triangulate},
+                  {"simplify", res.stats.seconds_simplify},
+                  {"export", secs(t2, t3)},
+                  {"total", secs(t0, t3)}};
+  j["engine"] = s.engine;
+  j["collapses"] = res.stats.collapses;
+  j["flips"] = res.stats.flips;
+  j["relocations"] = res.stats.relocations;
+  j["blocked_collapses"] = res.stats.blocked;
+  nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < res.levels.size(); ++i)
+    levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
+                      {"edges", res.levels[i].edges.size()}, {"cost", res.levels[i].cost}});
+  if (!res.levels.empty()) j["levels"] = levels;
+  j["options"] = {{"vertices", eo.target_vertices}, {"tolerance", eo.tolerance}, {"sample", eo.sample_size},
+                  {"relocation", eo.relocation_steps}, {"init_points", eo.init_points}, {"relevance", eo.relevance},
+                  {"seed", eo.seed}, {"max_width", eo.max_width}, {"mode", s.mode}, {"threshold", s.threshold},
+                  {"threshold_used", threshold_used}, {"max_points", s.max_points}, {"scale", s.scale}};
+  if (s.verbose)
+    say(progress.name + ": " + std::to_string(input.points.size()) + " points -> " + std::to_string(r.vertices.size()) +
+        " vertices, " + std::to_string(r.edges.size()) + " edges, cost " + std::to_string(r.cost) + ", " +
+        std::to_string(secs(t0, t3)) + " s\n");
+  return j;
+}
+
+void on_signal(int sig) {
+  otvec::remove_partial_outputs();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"otvec: vectorize line art by optimal-transport reconstruction"};
-  std::string input;
-  size_t vertices = 0;
-  app.add_option("input", input, "point set (x y [mass] a line)")->required();
-  app.add_option("-n,--vertices", vertices, "target vertex count");
-  CLI11_PARSE(app, argc, argv);
+  Settings s;
+  CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
+               "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
+               "'x y [mass]' a line; '-' reads one from standard input).",
+               "otvec"};
+  app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
+  app.add_option("INPUT", s.inputs, "images or point sets")->required();
+  app.add_option("-o,--output", s.outputs, "output file (repeatable); format from the extension: .svg .pdf .ps .eps "
+                                           ".png .txt .json .dxf; '-' writes SVG to stdout (default: INPUT stem .svg)");
+  app.add_option("-f,--format", s.formats, "force the format (svg pdf ps eps png txt json dxf); with -O, the formats to write");
+  app.add_option("-O,--output-dir", s.out_dir, "write DIR/<input stem>.<ext> for each input");
+
+  auto* eng = "Engine";
+  app.add_option("-n,--vertices", s.vertices, "target vertex count (default: stop by --tolerance)")->group(eng);
+  app.add_option("--tolerance", s.tolerance, "max RMS normal transport distance per edge, input units (images: pixels); "
+                                             "default 1 px for images, 0.4% of the diagonal for point sets")->group(eng);
+  app.add_option("--levels", s.levels, "also write these vertex counts, e.g. 2000,500,100 (level in the file name)")
+      ->delimiter(',')->group(eng);
+  app.add_option("--relocation", s.relocation, "relocate vertices during the last N collapses")->capture_default_str()->group(eng);
+  app.add_option("--sample", s.sample, "multiple-choice sample size (0: exhaustive queue)")->capture_default_str()->group(eng);
+  app.add_option("--init-points", s.init_points, "build the first triangulation from N random points (all points keep their mass)")->group(eng);
+  app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
+  app.add_option("--seed", s.seed, "seed of every random choice")->capture_default_str()->group(eng);
+  app.add_option("--engine", s.engine, "otvec, or cgal for CGAL's Optimal_transportation_reconstruction_2")
+      ->check(CLI::IsMember({"otvec", "cgal"}))->capture_default_str()->group(eng);
+  app.add_option("--width-model", s.width_model, "auto: edges carry ink of a width (images); none: the thesis's bare segments")
+      ->check(CLI::IsMember({"auto", "none"}))->capture_default_str()->group(eng);
+  app.add_option("--max-width", s.max_width, "largest stroke width the width model may give an edge, input units")->group(eng);
+
+  auto* fe = "Front end";
+  app.add_option("--mode", s.mode, "gray: ink darkness; gradient: gradient magnitude (photos)")
+      ->check(CLI::IsMember({"gray", "gradient"}))->capture_default_str()->group(fe);
+  app.add_flag("--invert", s.invert, "light ink on a dark background (default: detected)")->group(fe);
+  app.add_flag("--no-invert", s.no_invert, "dark ink on a light background (default: detected)")->group(fe);
+  app.add_option("--threshold", s.threshold, "drop pixels whose mass is below T in [0, 1], otsu, or none")->capture_default_str()->group(fe);
+  app.add_flag("--binary", s.binary, "kept pixels get mass 1")->group(fe);
+  app.add_option("--blur", s.blur, "gradient mode: Gaussian blur sigma in pixels")->group(fe);
+  app.add_flag("--scharr", s.scharr, "gradient mode: Scharr instead of Sobel")->group(fe);
+  app.add_option("--flatten", s.flatten, "gray mode: flatten uneven light over a radius of R pixels (scans)")->group(fe);
+  app.add_option("--max-points", s.max_points, "keep a seeded random subset of at most N points")->group(fe);
+  app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image")->group(fe);
+  app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
+  app.add_option("--max-pixels", s.max_pixels, "refuse images with more pixels (decompression bombs)")->capture_default_str()->group(fe);
+
+  auto* ex = "Exporter";
+  app.add_option("--stroke-width", s.stroke_width, "line width in input units, or auto (each line as wide as its ink)")
+      ->capture_default_str()->group(ex);
+  app.add_option("--color", s.color, "stroke color #rrggbb")->capture_default_str()->group(ex);
+  app.add_option("--background", s.background, "page color #rrggbb (default: transparent)")->group(ex);
+  app.add_option("--dpi", s.dpi, "input units per inch (1 px = 72/dpi pt)")->capture_default_str()->group(ex);
+  app.add_flag("--debug-layer", s.debug_layer, "draw points, ghost edges, kept (green) and filtered (red) edges")->group(ex);
+  app.add_flag("--dots", s.dots, "draw isolated vertices as dots (area proportional to mass)")->group(ex);
+  app.add_option("--min-dot-mass", s.min_dot_mass, "with --dots, leave out lighter isolated vertices")->group(ex);
+
+  app.add_option("--stats", s.stats, "write statistics as JSON to FILE ('-': stderr)");
+  app.add_flag("-q,--quiet", s.quiet, "no progress");
+  app.add_flag("-v,--verbose", s.verbose, "details on stderr");
+  app.add_option("-j,--jobs", s.jobs, "process N inputs in parallel (default: the number of cores)");
+
   try {
-    otvec::PointSet set = otvec::read_point_set_file(input);
-    std::printf("%s: %zu points, total mass %g\n", input.c_str(), set.points.size(), set.total_mass());
-    if (vertices > 0) {
-      otvec::ReconstructOptions o;
-      o.target_vertices = vertices;
-      const auto res = otvec::reconstruct(set.points, o);
-      std::printf("%zu vertices, %zu edges, %zu isolated, cost %g\n", res.result.vertices.size(),
-                  res.result.edges.size(), res.result.isolated.size(), res.result.cost);
-    }
-  } catch (const otvec::InvalidInput& e) {
-    std::fprintf(stderr, "otvec: %s\n", e.what());
-    return 2;
-  } catch (const otvec::IoError& e) {
-    std::fprintf(stderr, "otvec: %s\n", e.what());
-    return 2;
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "otvec: " << e.what() << "\n(see otvec --help)\n";
+    return kUsage;
   }
-  return 0;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  // Plan the jobs: which files each input writes.
+  std::vector<Job> jobs;
+  try {
+    std::vector<otvec::Format> forced;
+    for (const std::string& f : s.formats) {
+      auto fmt = otvec::format_from_name(f);
+      if (!fmt) throw Failure{kUsage, "-f '" + f + "': unknown format (svg pdf ps eps png txt json dxf)"};
+      forced.push_back(*fmt);
+    }
+    if (s.inputs.size() > 1 && !s.outputs.empty())
+      throw Failure{kUsage, "several inputs: use -O DIR (and -f FORMAT) instead of -o"};
+    if (s.vertices == 0 && !s.levels.empty())
+      for (size_t l : s.levels)
+        if (l == 0) throw Failure{kUsage, "--levels: counts must be > 0"};
+    if (!s.out_dir.empty()) {
+      std::error_code ec;
+      if (!fs::is_directory(s.out_dir, ec)) throw Failure{kOutput, "-O '" + s.out_dir + "': no such folder"};
+    }
+    for (const std::string& in : s.inputs) {
+      Job job{in, {}};
+      if (!s.out_dir.empty()) {
+        if (forced.empty()) forced.push_back(otvec::Format::Svg);
+        const std::string stem = in == "-" ? "stdin" : fs::path(in).stem().string();
+        for (otvec::Format f : forced)
+          job.outputs.push_back({(fs::path(s.out_dir) / (stem + "." + otvec::format_extension(f))).string(), f});
+      } else if (!s.outputs.empty()) {
+        for (const std::string& o : s.outputs) {
+          if (o == "-") { job.outputs.push_back({o, otvec::Format::Svg}); continue; }
+          std::optional<otvec::Format> f = forced.empty() ? otvec::format_from_path(o) : std::optional(forced[0]);
+          if (!f) throw Failure{kUsage, "-o '" + o + "': unknown extension; use -f FORMAT"};
+          job.outputs.push_back({o, *f});
+        }
+      } else {
+        const otvec::Format f = forced.empty() ? otvec::Format::Svg : forced[0];
+        const std::string base = in == "-" ? "stdin" : (fs::path(in).parent_path() / fs::path(in).stem()).string();
+        job.outputs.push_back({base + "." + otvec::format_extension(f), f});
+      }
+      jobs.push_back(job);
+    }
+  } catch (const Failure& f) {
+    std::cerr << "otvec: " << f.message << "\n";
+    return f.code;
+  }
+
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const size_t workers = std::min(jobs.size(), static_cast<size_t>(s.jobs > 0 ? s.jobs : static_cast<int>(cores)));
+  const bool tty = isatty(2) && !s.quiet;
+  std::vector<nlohmann::ordered_json> stats(jobs.size());
+  std::vector<int> codes(jobs.size(), kOk);
+  std::atomic<size_t> next{0};
+  auto worker = [&]() {
+    for (size_t i; (i = next++) < jobs.size();) {
+      try {
+        stats[i] = run_one(s, jobs[i], tty && workers == 1);
+      } catch (const Failure& f) {
+        codes[i] = f.code;
+        say("otvec: " + f.message + "\n");
+      } catch (const std::exception& e) {
+        codes[i] = kBadInput;
+        say("otvec: " + jobs[i].input + ": " + e.what() + "\n");
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (size_t w = 1; w < workers; ++w) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  int code = kOk;
+  for (int c : codes) code = std::max(code, c);
+  if (!s.stats.empty()) {
+    nlohmann::ordered_json out;
+    if (jobs.size() == 1) out = stats[0];
+    else for (auto& j : stats) out.push_back(j);
+    const std::string text = out.dump(2) + "\n";
+    if (s.stats == "-") {
+      std::cerr << text;
+    } else {
+      std::ofstream f(s.stats);
+      if (!(f << text)) {
+        std::cerr << "otvec: cannot write stats to '" << s.stats << "'\n";
+        return kOutput;
+      }
+    }
+  }
+  return code;
 }

@@ -1,0 +1,67 @@
+#pragma once
+//! \file export.h
+//! Writing a reconstruction as line art (SVG, PDF, PS, EPS, PNG through cairo) or as data
+//! (segments text, JSON, DXF). Exporters see only the plain Reconstruction.
+
+#include "otvec/point_set.h"
+#include "otvec/reconstruct.h"
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace otvec {
+
+//! Output formats.
+enum class Format { Svg, Pdf, Ps, Eps, Png, Txt, Json, Dxf };
+
+//! The format named by a file's extension (.svg .pdf .ps .eps .png .txt .json .dxf), if any.
+std::optional<Format> format_from_path(const std::string& path);
+//! The format of a name ("svg", "pdf", ...), if any.
+std::optional<Format> format_from_name(const std::string& name);
+//! The usual extension of a format, without the dot.
+std::string format_extension(Format f);
+
+//! The drawing's page: which part of the input plane it shows.
+struct Page {
+  double x0 = 0, y0 = 0;          //!< input coordinates of the page's top-left (y down) or bottom-left (y up)
+  double width = 0, height = 0;   //!< size in input units
+  bool y_up = false;              //!< true for point sets (math axes), false for images (y down)
+};
+
+//! \brief The page for an input: the image's frame when it has one, else the bounding box of the
+//! points and the result with a margin of 5% of its diagonal.
+Page page_for(const PointSet& input, const Reconstruction& r);
+
+//! Line art options.
+struct ExportOptions {
+  double stroke_width = 1;        //!< line width in input units (ignored with auto_width)
+  bool auto_width = false;        //!< each polyline as wide as its ink (see polyline_width)
+  std::string color = "#000000";  //!< stroke color, #rrggbb
+  std::string background;         //!< page color, #rrggbb; empty: transparent (white for PDF/PS)
+  double dpi = 72;                //!< input units per inch: 1 unit = 72/dpi pt
+  bool draw_isolated = false;     //!< draw isolated vertices as dots, area proportional to mass
+  double min_isolated_mass = 0;   //!< leave out isolated vertices lighter than this
+  bool debug_layer = false;       //!< also draw input points, ghost edges, kept (green) and filtered (red) edges
+  std::string round_caps = "round"; //!< line cap and join: "round", "butt" or "square"
+};
+
+//! What to write, beside the result.
+struct ExportInput {
+  const Reconstruction& result;
+  const PointSet& input;                  //!< the points the result came from (page, debug layer)
+  std::string source_name;                //!< for the JSON
+};
+
+//! \brief Writes the result to `path` in `format`, through a temporary file beside it renamed
+//! into place when complete: a failure leaves no file behind.
+//! \throw IoError naming the path when it cannot be written
+void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& options);
+
+//! Removes the temporary files of writes still under way (async-signal-safe: for Ctrl-C handlers).
+void remove_partial_outputs() noexcept;
+
+//! Writes the result as SVG to a stream (for standard output).
+void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& options);
+
+} // namespace otvec

@@ -1,0 +1,77 @@
+#pragma once
+//! \file raster.h
+//! The raster front end: an image in, mass-weighted points out (thesis Ch. 4).
+
+#include "otvec/point_set.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace otvec {
+
+//! What a pixel's mass measures.
+enum class RasterMode {
+  Gray,      //!< ink darkness in [0, 1] (line drawings, scans)
+  Gradient,  //!< gradient magnitude normalized to [0, 1] (line art from photos)
+};
+
+//! Which tone is ink.
+enum class Polarity {
+  Auto,       //!< the minority tone is ink (dark on light, or light on dark)
+  DarkInk,    //!< dark lines on a light page
+  LightInk,   //!< light lines on a dark background
+};
+
+//! How pixels are kept.
+enum class ThresholdKind {
+  None,   //!< keep every pixel with mass > 0
+  Value,  //!< keep pixels with mass >= threshold
+  Otsu,   //!< keep pixels with mass >= Otsu's threshold of the mass histogram
+};
+
+//! A rectangle of pixels.
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;  //!< top-left corner and size, pixels
+};
+
+//! Tuning of the raster front end.
+struct RasterOptions {
+  RasterMode mode = RasterMode::Gray;           //!< what mass measures
+  Polarity polarity = Polarity::Auto;           //!< gray mode: which tone is ink
+  ThresholdKind threshold_kind = ThresholdKind::None;  //!< how pixels are kept
+  double threshold = 0;                         //!< with ThresholdKind::Value, in [0, 1]
+  bool binary = false;                          //!< kept pixels get mass 1
+  double blur = 0;                              //!< gradient mode: Gaussian blur sigma, pixels (0: none)
+  bool scharr = false;                          //!< gradient mode: Scharr instead of Sobel
+  double background_radius = 0;                 //!< gray mode: flatten uneven light over this radius, pixels (0: off)
+  size_t max_points = 0;                        //!< keep a seeded random subset of at most this many (0: all)
+  uint64_t seed = 1;                            //!< seed of the subset
+  PixelRect crop;                               //!< region to read (width 0: the whole image)
+  double scale = 1;                             //!< downscale factor in (0, 1]
+  uint64_t max_pixels = 400'000'000;            //!< refuse larger images (decompression bombs)
+};
+
+//! Points from an image, with the threshold that was used.
+struct RasterPoints {
+  PointSet points;          //!< pixel (col, row) -> (col + 0.5, row + 0.5), y down; frame = the (cropped) image
+  double threshold = 0;     //!< the mass threshold applied (Otsu's when asked)
+  bool inverted = false;    //!< true when light tones were taken as ink
+  size_t kept_pixels = 0;   //!< pixels above the threshold, before max_points
+};
+
+//! \brief Reads an image file (any format OpenCV reads: PNG, JPEG, TIFF, BMP, PGM/PPM, WebP;
+//! 8 or 16 bits; gray, color, alpha) and turns it into weighted points.
+//! \throw IoError for a missing or unreadable file; InvalidInput for a file that is not an
+//!        image, a corrupt or zero-size image, an image over max_pixels, bad options, or no ink
+//!        above the threshold (the message suggests a lower one)
+RasterPoints read_image_points(const std::string& path, const RasterOptions& options);
+
+//! \brief The same from the bytes of an encoded image; `name` is used in messages.
+RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
+                                 const RasterOptions& options);
+
+//! True when the file name looks like an image OpenCV can read (by extension).
+bool looks_like_image(const std::string& path);
+
+} // namespace otvec

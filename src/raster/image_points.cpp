@@ -1,0 +1,317 @@
+// The raster front end: image -> mass-weighted points (thesis Ch. 4), with OpenCV.
+#include "otvec/errors.h"
+#include "otvec/raster.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace otvec {
+namespace {
+
+constexpr int kBins = 1024;
+
+[[noreturn]] void bad(const std::string& name, const std::string& what) {
+  throw InvalidInput("cannot read '" + name + "': " + what);
+}
+
+// Reads the width and height of a PNG, JPEG, BMP, GIF or WebP header without decoding, so that a
+// decompression bomb can be refused before OpenCV allocates it. Returns false when unknown.
+bool header_size(const std::vector<uint8_t>& b, uint64_t& w, uint64_t& h) {
+  auto be32 = [&](size_t i) { return (uint64_t(b[i]) << 24) | (uint64_t(b[i + 1]) << 16) | (uint64_t(b[i + 2]) << 8) | b[i + 3]; };
+  auto le32 = [&](size_t i) { return uint64_t(b[i]) | (uint64_t(b[i + 1]) << 8) | (uint64_t(b[i + 2]) << 16) | (uint64_t(b[i + 3]) << 24); };
+  if (b.size() >= 24 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') {
+    w = be32(16);
+    h = be32(20);
+    return true;
+  }
+  if (b.size() >= 26 && b[0] == 'B' && b[1] == 'M') {
+    w = le32(18);
+    const uint32_t hh = static_cast<uint32_t>(le32(22));
+    h = static_cast<uint64_t>(std::abs(static_cast<int64_t>(static_cast<int32_t>(hh))));
+    return true;
+  }
+  if (b.size() >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
+    for (size_t i = 2; i + 9 < b.size();) {
+      if (b[i] != 0xFF) { ++i; continue; }
+      const uint8_t marker = b[i + 1];
+      if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+        h = (uint64_t(b[i + 5]) << 8) | b[i + 6];
+        w = (uint64_t(b[i + 7]) << 8) | b[i + 8];
+        return true;
+      }
+      if (marker == 0xD8 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { i += 2; continue; }
+      i += 2 + ((size_t(b[i + 2]) << 8) | b[i + 3]);
+    }
+  }
+  return false;
+}
+
+// A pixel's value in [0, 1] whatever the depth.
+template <class T>
+inline double unit(T v) {
+  if constexpr (sizeof(T) == 1) return v / 255.0;
+  else if constexpr (sizeof(T) == 2) return v / 65535.0;
+  else return static_cast<double>(v);
+}
+
+// Luminance (ITU-R 601, as OpenCV's gray conversion) and alpha of every pixel, row by row.
+struct Pixels {
+  const cv::Mat& img;
+  template <class Fn>
+  void for_each_row(int row, Fn&& fn) const {
+    switch (img.depth()) {
+      case CV_8U: row_as<uint8_t>(row, fn); break;
+      case CV_16U: row_as<uint16_t>(row, fn); break;
+      case CV_32F: row_as<float>(row, fn); break;
+      default: throw InvalidInput("unsupported pixel depth");
+    }
+  }
+  template <class T, class Fn>
+  void row_as(int row, Fn& fn) const {
+    const T* p = img.ptr<T>(row);
+    const int c = img.channels();
+    for (int x = 0; x < img.cols; ++x, p += c) {
+      double lum, alpha = 1;
+      if (c == 1) lum = unit(p[0]);
+      else if (c == 2) { lum = unit(p[0]); alpha = unit(p[1]); }
+      else {
+        lum = 0.114 * unit(p[0]) + 0.587 * unit(p[1]) + 0.299 * unit(p[2]);  // BGR
+        if (c == 4) alpha = unit(p[3]);
+      }
+      fn(x, std::clamp(lum, 0.0, 1.0), std::clamp(alpha, 0.0, 1.0));
+    }
+  }
+};
+
+int bin_of(double v) { return std::min(kBins - 1, static_cast<int>(v * kBins)); }
+
+// Otsu's threshold of a histogram over [0, 1].
+double otsu(const std::array<double, kBins>& hist) {
+  double total = 0, sum = 0;
+  for (int i = 0; i < kBins; ++i) { total += hist[i]; sum += hist[i] * (i + 0.5); }
+  if (total <= 0) return 0.5;
+  double w0 = 0, s0 = 0, best = -1;
+  int best_i = kBins / 2;
+  for (int i = 0; i < kBins - 1; ++i) {
+    w0 += hist[i];
+    s0 += hist[i] * (i + 0.5);
+    const double w1 = total - w0;
+    if (w0 <= 0 || w1 <= 0) continue;
+    const double m0 = s0 / w0, m1 = (sum - s0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best) { best = between; best_i = i; }
+  }
+  return (best_i + 1.0) / kBins;  // the first bin above the split
+}
+
+// The page at a large scale, for flattening uneven light: a closing (dark ink) or an opening
+// (light ink) that removes strokes narrower than the radius, computed at a reduced size.
+cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
+  const double f = std::max(1.0, radius / 6.0);
+  cv::Mat small;
+  cv::resize(lum, small, cv::Size(), 1.0 / f, 1.0 / f, cv::INTER_AREA);
+  const int k = std::max(3, 2 * static_cast<int>(std::ceil(radius / f)) + 1);
+  cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
+  cv::Mat bg;
+  cv::morphologyEx(small, bg, dark_ink ? cv::MORPH_CLOSE : cv::MORPH_OPEN, kernel);
+  cv::GaussianBlur(bg, bg, cv::Size(), k / 2.0);
+  cv::Mat full;
+  cv::resize(bg, full, lum.size(), 0, 0, cv::INTER_LINEAR);
+  return full;
+}
+
+} // namespace
+
+bool looks_like_image(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  static const char* known[] = {".png", ".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".bmp", ".dib", ".pgm",
+                                ".ppm", ".pbm", ".pnm", ".pxm", ".webp", ".sr", ".ras", ".exr", ".hdr", ".pic"};
+  return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return ext == k; });
+}
+
+RasterPoints read_image_points(const std::string& path, const RasterOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
+  if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read '" + path + "': it is a folder");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open '" + path + "': not readable");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError("cannot read '" + path + "': read error");
+  return decode_image_points(bytes, path, options);
+}
+
+RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
+                                 const RasterOptions& opt) {
+  if (opt.threshold_kind == ThresholdKind::Value && !(opt.threshold >= 0 && opt.threshold <= 1))
+    throw InvalidInput("threshold must be in [0, 1]");
+  if (!(opt.scale > 0 && opt.scale <= 1)) throw InvalidInput("scale must be in (0, 1]");
+  if (!(opt.blur >= 0) || !(opt.background_radius >= 0)) throw InvalidInput("blur and background radius must be >= 0");
+  if (bytes.empty()) bad(name, "the file is empty");
+  uint64_t hw = 0, hh = 0;
+  if (header_size(bytes, hw, hh) && hw * hh > opt.max_pixels)
+    bad(name, "the image is " + std::to_string(hw) + " x " + std::to_string(hh) + " pixels, over the limit of " +
+                  std::to_string(opt.max_pixels) + " (raise it with --max-pixels)");
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  cv::Mat img;
+  try {
+    img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  } catch (const cv::Exception& e) {
+    bad(name, "not a readable image (" + std::string(e.what()).substr(0, 200) + ")");
+  }
+  if (img.empty()) bad(name, "not an image, or a corrupt or truncated one");
+  if (img.rows == 0 || img.cols == 0) bad(name, "the image has zero size");
+  if (static_cast<uint64_t>(img.rows) * img.cols > opt.max_pixels) bad(name, "the image is over the pixel limit");
+  if (img.depth() != CV_8U && img.depth() != CV_16U && img.depth() != CV_32F) {
+    cv::Mat f;
+    img.convertTo(f, CV_32F);
+    img = f;
+  }
+  // Crop, then downscale.
+  if (opt.crop.width > 0 || opt.crop.height > 0) {
+    const cv::Rect r(opt.crop.x, opt.crop.y, opt.crop.width, opt.crop.height);
+    if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 || r.x + r.width > img.cols || r.y + r.height > img.rows)
+      bad(name, "the crop rectangle " + std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.width) +
+                    "," + std::to_string(r.height) + " is not inside the " + std::to_string(img.cols) + " x " +
+                    std::to_string(img.rows) + " image");
+    img = img(r).clone();
+  }
+  const double frame_w = img.cols, frame_h = img.rows;
+  if (opt.scale < 1) {
+    cv::Mat s;
+    cv::resize(img, s, cv::Size(), opt.scale, opt.scale, cv::INTER_AREA);
+    if (s.empty() || s.rows == 0 || s.cols == 0) bad(name, "the scale factor leaves no pixel");
+    img = s;
+  }
+  const double unit_len = 1.0 / opt.scale;      // a pixel of img in frame units
+  const double pixel_mass = unit_len * unit_len;  // mass per unit of ink, proportional to area
+
+  RasterPoints out;
+  out.points.width = frame_w;
+  out.points.height = frame_h;
+  Pixels px{img};
+
+  // Mass of every pixel, by mode: either computed on the fly from the rows, or from a full map.
+  cv::Mat mass_map;  // CV_32F, when the mode needs whole-image filtering
+  bool dark_ink = true;
+  if (opt.mode == RasterMode::Gray) {
+    if (opt.polarity == Polarity::Auto) {
+      // Ink is the minority: a light page (median luminance above 1/2) has dark ink.
+      std::array<double, kBins> hist{};
+      double total = 0;
+      for (int r = 0; r < img.rows; ++r)
+        px.for_each_row(r, [&](int, double lum, double a) { hist[bin_of(lum)] += a; total += a; });
+      double acc = 0;
+      int median = kBins - 1;
+      for (int i = 0; i < kBins; ++i) {
+        acc += hist[i];
+        if (acc >= 0.5 * total) { median = i; break; }
+      }
+      dark_ink = total <= 0 || (median + 0.5) / kBins >= 0.5;
+    } else {
+      dark_ink = opt.polarity == Polarity::DarkInk;
+    }
+    if (opt.background_radius > 0) {
+      cv::Mat lum(img.rows, img.cols, CV_32F), alpha(img.rows, img.cols, CV_32F);
+      for (int r = 0; r < img.rows; ++r) {
+        float* l = lum.ptr<float>(r);
+        float* a = alpha.ptr<float>(r);
+        px.for_each_row(r, [&](int x, double v, double al) { l[x] = static_cast<float>(v); a[x] = static_cast<float>(al); });
+      }
+      const cv::Mat bg = estimate_background(lum, opt.background_radius / unit_len, dark_ink);
+      mass_map.create(img.rows, img.cols, CV_32F);
+      for (int r = 0; r < img.rows; ++r) {
+        const float* l = lum.ptr<float>(r);
+        const float* b = bg.ptr<float>(r);
+        const float* a = alpha.ptr<float>(r);
+        float* m = mass_map.ptr<float>(r);
+        for (int x = 0; x < img.cols; ++x) {
+          // Ink measured against the local page: 0 on the page, 1 at full contrast.
+          double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
+          m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0) * a[x]);
+        }
+      }
+    }
+  } else {
+    cv::Mat lum(img.rows, img.cols, CV_32F), alpha(img.rows, img.cols, CV_32F);
+    for (int r = 0; r < img.rows; ++r) {
+      float* l = lum.ptr<float>(r);
+      float* a = alpha.ptr<float>(r);
+      px.for_each_row(r, [&](int x, double v, double al) {
+        // Transparent pixels count as background: a white page.
+        l[x] = static_cast<float>(al * v + (1 - al));
+        a[x] = static_cast<float>(al);
+      });
+    }
+    if (opt.blur > 0) cv::GaussianBlur(lum, lum, cv::Size(), opt.blur / unit_len);
+    cv::Mat gx, gy;
+    if (opt.scharr) {
+      cv::Scharr(lum, gx, CV_32F, 1, 0);
+      cv::Scharr(lum, gy, CV_32F, 0, 1);
+    } else {
+      cv::Sobel(lum, gx, CV_32F, 1, 0, 3);
+      cv::Sobel(lum, gy, CV_32F, 0, 1, 3);
+    }
+    cv::magnitude(gx, gy, mass_map);
+    double mx = 0;
+    cv::minMaxLoc(mass_map, nullptr, &mx);
+    if (mx > 0) mass_map *= 1.0 / mx;
+  }
+  out.inverted = !dark_ink;
+  auto for_each_mass = [&](auto&& fn) {
+    for (int r = 0; r < img.rows; ++r) {
+      if (!mass_map.empty()) {
+        const float* m = mass_map.ptr<float>(r);
+        for (int x = 0; x < img.cols; ++x) fn(x, r, static_cast<double>(m[x]));
+      } else {
+        px.for_each_row(r, [&](int x, double lum, double a) { fn(x, r, (dark_ink ? 1 - lum : lum) * a); });
+      }
+    }
+  };
+  double threshold = 0;
+  if (opt.threshold_kind == ThresholdKind::Value) threshold = opt.threshold;
+  if (opt.threshold_kind == ThresholdKind::Otsu) {
+    std::array<double, kBins> hist{};
+    for_each_mass([&](int, int, double m) { hist[bin_of(m)] += 1; });
+    threshold = otsu(hist);
+  }
+  out.threshold = threshold;
+  std::vector<WeightedPoint>& pts = out.points.points;
+  for_each_mass([&](int x, int y, double m) {
+    if (m <= 0 || m < threshold) return;
+    pts.push_back({(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass});
+  });
+  out.kept_pixels = pts.size();
+  if (pts.empty()) {
+    if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
+    bad(name, "no ink above the threshold " + std::to_string(threshold) + "; try a lower --threshold");
+  }
+  if (opt.max_points > 0 && pts.size() > opt.max_points) {
+    // A seeded random subset, kept in image order.
+    std::mt19937_64 rng(opt.seed);
+    std::vector<uint32_t> idx(pts.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<uint32_t>(i);
+    for (size_t i = 0; i < opt.max_points; ++i) {
+      std::uniform_int_distribution<size_t> pick(i, idx.size() - 1);
+      std::swap(idx[i], idx[pick(rng)]);
+    }
+    idx.resize(opt.max_points);
+    std::sort(idx.begin(), idx.end());
+    std::vector<WeightedPoint> sub;
+    sub.reserve(idx.size());
+    for (uint32_t i : idx) sub.push_back(pts[i]);
+    pts.swap(sub);
+  }
+  return out;
+}
+
+} // namespace otvec
