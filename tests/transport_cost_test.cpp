@@ -68,9 +68,9 @@ std::vector<EdgeSample> project(const Case& c) {
 
 double length(const Case& c) { return std::hypot(c.b.x - c.a.x, c.b.y - c.a.y); }
 
-EdgeCost cost_of(std::vector<EdgeSample> s, double len, double max_width = 0) {
+EdgeCost cost_of(std::vector<EdgeSample> s, double len, double max_width = 0, double min_width = 0) {
   std::vector<Atom1d> scratch(s.size());
-  return edge_cost(s, len, max_width, scratch);
+  return edge_cost(s, len, {min_width, max_width}, scratch);
 }
 
 double segment_distance2(Vec2 a, Vec2 b, const WeightedPoint& p) {
@@ -195,6 +195,11 @@ TEST(TransportCost, WidthAwareNormalCostMatchesBruteForce) {
     if (w_star > 0) {
       EXPECT_NEAR(capped.width, w_star / 2, 1e-12);
     }
+    // A forced width above the optimum: the cost at that width (more than at the optimum).
+    const EdgeCost forced = cost_of(s, length(c), 2 * w_star + 1, 2 * w_star + 1);
+    EXPECT_NEAR(forced.width, 2 * w_star + 1, 1e-12);
+    EXPECT_NEAR(forced.normal, uniform_transport_1d(atoms, 2 * w_star + 1), 1e-9 * (1 + forced.normal));
+    EXPECT_GE(forced.normal, c_star - 1e-12);
   }
 }
 

@@ -47,6 +47,7 @@ struct Settings {
   // engine
   size_t vertices = 0;
   double tolerance = -1;
+  double tangential_tolerance = -1;
   std::vector<size_t> levels;
   size_t relocation = 100;
   size_t sample = 10;
@@ -138,6 +139,8 @@ otvec::RasterOptions raster_options(const Settings& s) {
   o.scharr = s.scharr;
   o.background_radius = s.flatten;
   o.max_points = s.max_points;
+  o.stroke_widths = s.width_model != "none";
+  o.contract = s.width_model == "auto";
   o.seed = s.seed;
   if (!s.crop.empty()) o.crop = parse_crop(s.crop);
   o.scale = s.scale;
@@ -227,9 +230,16 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   }
   if (s.tolerance >= 0) eo.tolerance = s.tolerance;
   else if (s.vertices == 0) eo.tolerance = image ? 1.0 : std::max(1e-300, 0.004 * diag);
-  if (s.width_model == "none") eo.max_width = 0;
-  else if (s.max_width >= 0) eo.max_width = s.max_width;
-  else eo.max_width = image ? 40.0 : 0.0;
+  if (s.tangential_tolerance >= 0) eo.tangential_tolerance = s.tangential_tolerance;
+  else if (s.vertices == 0) eo.tangential_tolerance = 3 * eo.tolerance;
+  // Width: "auto" contracts the ink onto its centerline in the front end (the engine then sees
+  // thin curves) and reports each edge's stroke width; "band" gives edges a band measure as wide
+  // as their ink instead; "none" is the thesis's model on the raw pixels.
+  if (s.width_model == "band") eo.width_model = otvec::WidthModel::Prior;
+  if (s.max_width > 0) {
+    eo.width_model = otvec::WidthModel::Free;
+    eo.max_width = s.max_width;
+  }
   eo.relevance = s.relevance >= 0 ? s.relevance : 0;
   if (show_bar) eo.progress = [&](size_t done, size_t todo) { progress.bar(done, todo); };
   progress.start = Clock::now();
@@ -306,6 +316,8 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["flips"] = res.stats.flips;
   j["relocations"] = res.stats.relocations;
   j["blocked_collapses"] = res.stats.blocked;
+  j["tolerance_rejections"] = res.stats.tolerance_rejections;
+  j["simulations"] = res.stats.simulations;
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
@@ -347,6 +359,8 @@ int main(int argc, char** argv) {
   app.add_option("-n,--vertices", s.vertices, "target vertex count (default: stop by --tolerance)")->group(eng);
   app.add_option("--tolerance", s.tolerance, "max RMS normal transport distance per edge, input units (images: pixels); "
                                              "default 1 px for images, 0.4% of the diagonal for point sets")->group(eng);
+  app.add_option("--tangential-tolerance", s.tangential_tolerance, "max RMS tangential transport distance per edge "
+                                                                   "(default: 3x --tolerance when stopping by tolerance)")->group(eng);
   app.add_option("--levels", s.levels, "also write these vertex counts, e.g. 2000,500,100 (level in the file name)")
       ->delimiter(',')->group(eng);
   app.add_option("--relocation", s.relocation, "relocate vertices during the last N collapses")->capture_default_str()->group(eng);
@@ -356,9 +370,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", s.seed, "seed of every random choice")->capture_default_str()->group(eng);
   app.add_option("--engine", s.engine, "otvec, or cgal for CGAL's Optimal_transportation_reconstruction_2")
       ->check(CLI::IsMember({"otvec", "cgal"}))->capture_default_str()->group(eng);
-  app.add_option("--width-model", s.width_model, "auto: edges carry ink of a width (images); none: the thesis's bare segments")
-      ->check(CLI::IsMember({"auto", "none"}))->capture_default_str()->group(eng);
-  app.add_option("--max-width", s.max_width, "largest stroke width the width model may give an edge, input units")->group(eng);
+  app.add_option("--width-model", s.width_model, "images: auto contracts each stroke onto its centerline; band gives "
+                                                 "edges a measure as wide as their ink; none is the thesis's model")
+      ->check(CLI::IsMember({"auto", "band", "none"}))->capture_default_str()->group(eng);
+  app.add_option("--max-width", s.max_width, "give edges a band measure of the optimal width up to W (point sets)")->group(eng);
 
   auto* fe = "Front end";
   app.add_option("--mode", s.mode, "gray: ink darkness; gradient: gradient magnitude (photos)")

@@ -13,6 +13,7 @@ struct WeightedPoint {
   double x = 0;     //!< abscissa, input units
   double y = 0;     //!< ordinate, input units (for images: pixels, y pointing down)
   double mass = 1;  //!< mass, > 0
+  double width = 0; //!< local stroke width of the ink here (0: unknown); edges take it as their width
 };
 
 //! A weighted point set with the frame it came from.

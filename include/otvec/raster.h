@@ -45,6 +45,8 @@ struct RasterOptions {
   double blur = 0;                              //!< gradient mode: Gaussian blur sigma, pixels (0: none)
   bool scharr = false;                          //!< gradient mode: Scharr instead of Sobel
   double background_radius = 0;                 //!< gray mode: flatten uneven light over this radius, pixels (0: off)
+  bool stroke_widths = false;                    //!< give each point the local stroke width of the kept ink
+  bool contract = false;                         //!< move each kept pixel's mass onto the stroke's medial ridge
   size_t max_points = 0;                        //!< keep a seeded random subset of at most this many (0: all)
   uint64_t seed = 1;                            //!< seed of the subset
   PixelRect crop;                               //!< region to read (width 0: the whole image)

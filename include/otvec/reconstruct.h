@@ -13,6 +13,13 @@
 
 namespace otvec {
 
+//! The measure an edge carries (width-aware transport).
+enum class WidthModel {
+  None,   //!< a uniform measure on the segment (the thesis)
+  Free,   //!< a uniform measure on a band of the optimal width in [0, max_width]
+  Prior,  //!< a band as wide as its points' stroke width (WeightedPoint::width), within width_slack
+};
+
 //! Tuning of reconstruct(); every field has a usable default.
 struct ReconstructOptions {
   size_t target_vertices = 0;      //!< stop at this many vertices (pins not counted); 0: no target
@@ -24,7 +31,9 @@ struct ReconstructOptions {
   bool relocate_every_step = false;//!< relocate after every collapse
   size_t init_points = 0;          //!< build T0 from a random subset of this many points (Sec. 3.6.1); 0: all
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
-  double max_width = 0;            //!< largest width of an edge's measure (width-aware transport); 0: bare segments
+  WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band
+  double max_width = 0;            //!< WidthModel::Free: the largest width of an edge's measure
+  double width_slack = 0.25;       //!< WidthModel::Prior: an edge's width stays in [(1 - s) w, (1 + s) w]
   uint64_t seed = 1;               //!< seed of every random choice
   bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
@@ -40,7 +49,7 @@ struct ResultEdge {
   double normal = 0;      //!< N^2, squared normal cost
   double tangential = 0;  //!< T^2, squared tangential cost
   double relevance = 0;   //!< r_e of Sec. 3.5
-  double width = 0;       //!< w_e, the width of the edge's measure (0 without the width model)
+  double width = 0;       //!< w_e, the edge's band width, else the stroke width of its points (0: unknown)
 };
 
 //! A vertex that carries mass and no kept edge.

@@ -37,6 +37,7 @@ struct EdgeCost {
   double normal = 0;      //!< N^2 (Eq. 2.4, or its width-aware form when width > 0)
   double tangential = 0;  //!< T^2 (Eq. 2.5)
   double width = 0;       //!< w_e, the width of the edge's measure (0: the thesis's bare segment)
+  double ink_width = 0;   //!< mass-weighted stroke width the points carry (0: unknown)
   //! N^2 + T^2.
   double total() const { return normal + tangential; }
 };
@@ -67,13 +68,19 @@ double uniform_transport_1d(std::span<const Atom1d> sorted, double width);
 //! \param sorted atoms sorted by coordinate
 double optimal_width_1d(std::span<const Atom1d> sorted);
 
+//! The widths an edge's measure may take (width-aware transport); {0, 0} is the thesis's bare segment.
+struct WidthRange {
+  double min = 0;  //!< smallest width, >= 0
+  double max = 0;  //!< largest width, >= min
+};
+
 //! \brief Normal and tangential costs of an edge of length `length` for its samples (Eq. 2.4-2.5).
 //! \param samples the edge's points, projected; reordered by this call
-//! \param max_width the largest width w_e the edge's measure may take (0: the thesis's model);
-//!        the normal cost is then the 1-D transport of the signed offsets onto [-w_e/2, w_e/2]
-//!        with the optimal w_e in [0, max_width]
+//! \param widths the widths w_e the edge's measure may take: the normal cost is the 1-D transport
+//!        of the signed offsets onto [-w_e/2, w_e/2], with w_e the optimal width clamped to the
+//!        range; {0, 0} gives Eq. 2.4
 //! \param scratch room for samples.size() atoms
-EdgeCost edge_cost(std::span<EdgeSample> samples, double length, double max_width, std::span<Atom1d> scratch);
+EdgeCost edge_cost(std::span<EdgeSample> samples, double length, WidthRange widths, std::span<Atom1d> scratch);
 
 //! \brief Sec. 2.4 for one edge: the cheaper of keeping its points and sending each to its
 //! nearest endpoint (ties go to the endpoints, so that a point exactly on a vertex stays there).

@@ -129,6 +129,87 @@ cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
   return full;
 }
 
+// Bilinear sample of a CV_32F image at (x, y) in pixel-centre coordinates (0 outside).
+float bilinear(const cv::Mat& m, float x, float y) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int yy, int xx) { return (xx < 0 || yy < 0 || xx >= m.cols || yy >= m.rows) ? 0.f : m.at<float>(yy, xx); };
+  return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) + fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
+}
+
+// The local stroke width at every kept pixel, and optionally the pixel's mass moved onto the
+// stroke's medial ridge ("ink has width": the engine then sees the centerline's measure).
+//
+// D is the distance transform of the kept ink. Ridge pixels are local maxima of D across the
+// stroke (along the gradient of D). Each ink pixel p has a nearest ridge pixel s; the stroke there
+// is 2 D(s) - 1 pixels wide (distances run between pixel centres), and p lies D(s) - D(p) from the
+// ridge along the gradient of D, which is where contraction moves it (keeping its sub-pixel
+// position across the stroke). Points are in row-major order of the kept pixels.
+void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, std::vector<WeightedPoint>& pts) {
+  cv::Mat dist;
+  cv::distanceTransform(kept, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  const int rows = kept.rows, cols = kept.cols;
+  auto D = [&](int y, int x) { return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.f : dist.at<float>(y, x); };
+  cv::Mat not_ridge(rows, cols, CV_8U, cv::Scalar(255));
+  std::vector<cv::Point> ridge;  // in row-major order: label k + 1 is ridge[k]
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* k = kept.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (!k[x]) continue;
+      const float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
+      const float g = std::hypot(gx, gy);
+      bool is_ridge = g < 0.25f;
+      if (!is_ridge) {
+        const int dx = static_cast<int>(std::lround(gx / g)), dy = static_cast<int>(std::lround(gy / g));
+        is_ridge = D(y, x) >= D(y + dy, x + dx) && D(y, x) >= D(y - dy, x - dx);
+      }
+      if (is_ridge) not_ridge.at<uint8_t>(y, x) = 0;
+    }
+  }
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x)
+      if (!not_ridge.at<uint8_t>(y, x)) ridge.push_back({x, y});
+  cv::Mat to_ridge, label;
+  cv::distanceTransform(not_ridge, to_ridge, label, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  size_t i = 0;
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* k = kept.ptr<uint8_t>(y);
+    const int* l = label.ptr<int>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (!k[x]) continue;
+      WeightedPoint& p = pts[i++];
+      const int li = l[x] - 1;
+      if (li < 0 || li >= static_cast<int>(ridge.size())) {
+        p.width = unit_len;
+        continue;
+      }
+      const cv::Point s = ridge[li];
+      const float ds = D(s.y, s.x);
+      p.width = std::max(1.0, 2.0 * ds - 1.0) * unit_len;
+      if (!contract) continue;
+      float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
+      const float to_s = std::hypot(float(s.x - x), float(s.y - y));
+      float g = std::hypot(gx, gy);
+      if (g < 0.25f) {
+        if (to_s == 0) continue;  // on a ridge with no slope: at the axis already
+        gx = s.x - x;
+        gy = s.y - y;
+        g = to_s;
+      }
+      gx /= g;
+      gy /= g;
+      // The axis lies between pixels when the stroke is an even number of pixels wide: the peak
+      // of the parabola through D at s - g, s, s + g gives its offset from s along g.
+      const float dm = bilinear(dist, s.x - gx, s.y - gy), d0 = ds, dp = bilinear(dist, s.x + gx, s.y + gy);
+      const float curve = dm - 2 * d0 + dp;
+      const float peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
+      const float len = std::clamp(ds - D(y, x), 0.f, to_s + 0.5f) + peak;
+      p.x += len * gx * unit_len;
+      p.y += len * gy * unit_len;
+    }
+  }
+}
+
 } // namespace
 
 bool looks_like_image(const std::string& path) {
@@ -286,11 +367,15 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   }
   out.threshold = threshold;
   std::vector<WeightedPoint>& pts = out.points.points;
+  cv::Mat kept;
+  if (opt.stroke_widths || opt.contract) kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
   for_each_mass([&](int x, int y, double m) {
     if (m <= 0 || m < threshold) return;
-    pts.push_back({(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass});
+    pts.push_back({(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0});
+    if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
   });
   out.kept_pixels = pts.size();
+  if (!kept.empty() && !pts.empty()) assign_stroke_widths(kept, unit_len, opt.contract, pts);
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
     bad(name, "no ink above the threshold " + std::to_string(threshold) + "; try a lower --threshold");

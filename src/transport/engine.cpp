@@ -70,8 +70,8 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
   if (opt_.target_vertices == 0 && !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0))
     throw InvalidInput("reconstruct: give a target vertex count or a tolerance");
   if (!(opt_.tolerance >= 0) || !(opt_.tangential_tolerance >= 0) || !(opt_.max_width >= 0) ||
-      !(opt_.relevance >= 0))
-    throw InvalidInput("reconstruct: tolerances, max_width and relevance must be >= 0");
+      !(opt_.relevance >= 0) || !(opt_.width_slack >= 0 && opt_.width_slack <= 1))
+    throw InvalidInput("reconstruct: tolerances, max_width and relevance must be >= 0, width_slack in [0, 1]");
   // Merge coincident points (sorted lexicographically), checking the input as we go.
   std::vector<int> order(points.size());
   std::iota(order.begin(), order.end(), 0);
@@ -88,10 +88,13 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
   samples_.reserve(points.size());
   for (int i : order) {
     const WeightedPoint& p = points[i];
-    if (!samples_.empty() && samples_.back().x == p.x && samples_.back().y == p.y)
+    const double wm = std::isfinite(p.width) && p.width > 0 ? p.width * p.mass : 0;
+    if (!samples_.empty() && samples_.back().x == p.x && samples_.back().y == p.y) {
       samples_.back().m += p.mass;
-    else
-      samples_.push_back({p.x, p.y, p.mass, -1});
+      samples_.back().wm += wm;
+    } else {
+      samples_.push_back({p.x, p.y, p.mass, wm, -1});
+    }
     total_mass_ += p.mass;
   }
   stats_.input_points = points.size();
@@ -235,9 +238,11 @@ EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
     atoms_.resize(2 * n);
   }
   const Vec2 va{pa.x(), pa.y()}, vb{pb.x(), pb.y()};
-  double endpoint = 0;
+  double endpoint = 0, mass = 0, wm = 0;
   for (int k = 0; k < n; ++k) {
     const Sample& s = samples_[list[k]];
+    mass += s.m;
+    wm += s.wm;
     const double da = a_ok ? distance2(s.x, s.y, pa) : kInf;
     const double db = b_ok ? distance2(s.x, s.y, pb) : kInf;
     endpoint += s.m * std::min(da, db);
@@ -251,8 +256,16 @@ EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
     return plan;
   }
   const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pa, pb)));
-  EdgeCost cost = edge_cost(std::span<EdgeSample>(edge_samples_.data(), n), len, opt_.max_width,
+  // Width-aware transport: the stroke width of the edge's points (with some slack), or the free
+  // range [0, max_width] for points without one.
+  const double ink_width = mass > 0 ? wm / mass : 0;
+  WidthRange widths;
+  if (opt_.width_model == WidthModel::Free) widths = {0, opt_.max_width};
+  if (opt_.width_model == WidthModel::Prior && ink_width > 0)
+    widths = {(1 - opt_.width_slack) * ink_width, (1 + opt_.width_slack) * ink_width};
+  EdgeCost cost = edge_cost(std::span<EdgeSample>(edge_samples_.data(), n), len, widths,
                             std::span<Atom1d>(atoms_.data(), n));
+  cost.ink_width = ink_width;
   return choose_edge_or_endpoints(cost, endpoint);
 }
 
@@ -266,6 +279,7 @@ void Engine::refresh_record(int r) {
   rec.normal = plan.edge.normal;
   rec.tangential = plan.edge.tangential;
   rec.width = plan.edge.width;
+  rec.ink_width = plan.edge.ink_width;
   rec.endpoint = plan.endpoint_cost;
   rec.solid = plan.solid;
 }
@@ -312,9 +326,16 @@ double Engine::evaluate_region(bool& within_tolerance) {
     total += e.plan.cost();
     if (e.count == 0) continue;
     const double m = e.plan.edge.mass;
-    const double normal = e.plan.solid ? e.plan.edge.normal : e.plan.endpoint_cost;
-    if (tn2 > 0 && normal > tn2 * m) within_tolerance = false;
-    if (tt2 > 0 && e.plan.solid && e.plan.edge.tangential > tt2 * m) within_tolerance = false;
+    if (tn2 > 0) {
+      // Within the tolerance beyond the ink's own half-width (0 without the width model).
+      const double allowed = opt_.tolerance + 0.5 * e.plan.edge.width;  // (width 0 but for a band model)
+      const double normal = e.plan.solid ? e.plan.edge.normal : e.plan.endpoint_cost;
+      if (normal > allowed * allowed * m) within_tolerance = false;
+    }
+    if (tt2 > 0 && e.plan.solid) {
+      const double allowed = opt_.tangential_tolerance + 0.5 * e.plan.edge.width;
+      if (e.plan.edge.tangential > allowed * allowed * m) within_tolerance = false;
+    }
   }
   return total;
 }
@@ -330,6 +351,7 @@ void Engine::commit_region() {
     rec.normal = e.plan.edge.normal;
     rec.tangential = e.plan.edge.tangential;
     rec.width = e.plan.edge.width;
+    rec.ink_width = e.plan.edge.ink_width;
     rec.endpoint = e.plan.endpoint_cost;
     rec.solid = e.plan.solid;
   }
@@ -753,7 +775,7 @@ Reconstruction Engine::extract(size_t target) const {
       e.mass = rec.mass;
       e.normal = rec.normal;
       e.tangential = rec.tangential;
-      e.width = rec.width;
+      e.width = rec.width > 0 ? rec.width : rec.ink_width;
       const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pos(rec.a), pos(rec.b))));
       e.relevance = relevance(EdgeCost{rec.mass, rec.normal, rec.tangential, rec.width}, len);
       if (e.relevance < opt_.relevance) {

@@ -14,6 +14,7 @@ namespace otvec::detail {
 // An input point (coincident ones merged), threaded on the list of the edge it is assigned to.
 struct Sample {
   double x, y, m;
+  double wm;  // mass times the point's stroke width (0 without widths)
   int next;
 };
 
@@ -22,7 +23,7 @@ struct EdgeRecord {
   int head = -1;   // first sample on this edge, -1 when none
   int count = 0;
   int a = -1, b = -1;  // vertex ids
-  double mass = 0, normal = 0, tangential = 0, endpoint = 0, width = 0;
+  double mass = 0, normal = 0, tangential = 0, endpoint = 0, width = 0, ink_width = 0;
   bool solid = false;
   bool used = false;
   double cost() const { return solid ? normal + tangential : endpoint; }

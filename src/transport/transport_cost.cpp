@@ -84,7 +84,7 @@ void sort_atoms(std::span<Atom1d> atoms) {
 }
 } // namespace
 
-EdgeCost edge_cost(std::span<EdgeSample> samples, double length, double max_width, std::span<Atom1d> scratch) {
+EdgeCost edge_cost(std::span<EdgeSample> samples, double length, WidthRange widths, std::span<Atom1d> scratch) {
   EdgeCost cost;
   const size_t n = samples.size();
   if (n == 0) return cost;
@@ -99,14 +99,15 @@ EdgeCost edge_cost(std::span<EdgeSample> samples, double length, double max_widt
   sort_atoms(atoms);
   cost.tangential = uniform_transport_1d(atoms, length);
   cost.normal = normal_bare;
-  if (max_width > 0 && n > 1) {
+  if (widths.max > 0) {
     for (size_t i = 0; i < n; ++i) atoms[i] = {samples[i].d, samples[i].m};
     sort_atoms(atoms);
-    const double w = std::min(max_width, optimal_width_1d(atoms));
+    // C(w) = M w^2 / 12 - 2 w S + sum m d^2 is a convex parabola in w, so the optimal width
+    // clamped to the range is the best width within it.
+    const double w = std::clamp(optimal_width_1d(atoms), widths.min, widths.max);
     if (w > 0) {
-      // C(w) = M w^2 / 12 - 2 w S + sum m d^2 is convex: the clamped optimum is the best width.
       cost.width = w;
-      cost.normal = std::min(normal_bare, uniform_transport_1d(atoms, w));
+      cost.normal = uniform_transport_1d(atoms, w);
     }
   }
   return cost;
