@@ -29,6 +29,7 @@ struct ReconstructOptions {
   size_t sample_size = 10;         //!< multiple-choice sample (Sec. 3.6.2); 0: exhaustive queue throughout
   size_t relocation_steps = 100;   //!< relocate vertices during the last this-many collapses (Sec. 3.6.3)
   bool relocate_every_step = false;//!< relocate after every collapse
+  size_t final_relocation_rounds = 5; //!< rounds of relocation of every vertex once simplification ends
   size_t init_points = 0;          //!< build T0 from a random subset of this many points (Sec. 3.6.1); 0: all
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
   WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band

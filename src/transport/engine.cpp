@@ -542,11 +542,8 @@ bool Engine::relocate(int v) {
   collect_star(vh_[v], star_);
   Vec2 target;
   if (!optimal_position(v, target)) return false;
-  const Point old = pos(v), moved(target.x, target.y);
-  if (moved == old) return false;
+  const Point old = pos(v);
   const int k = static_cast<int>(star_.ring.size());
-  for (int i = 0; i < k; ++i)
-    if (!is_ccw(moved, star_.ring[i]->point(), star_.ring[(i + 1) % k]->point())) return false;
   collected_.clear();
   region_.clear();
   double old_cost = 0;
@@ -561,16 +558,26 @@ bool Engine::relocate(int v) {
     region_.push_back({v, star_.ring[i]->info(), spoke});
     region_.push_back({star_.ring[i]->info(), star_.ring[(i + 1) % k]->info(), ring});
   }
-  vh_[v]->set_point(moved);
-  bool ok = true;
-  const double new_cost = evaluate_region(ok);
-  if (!(new_cost < old_cost) || !ok) {
+  // v*, then closer to v when the normal-cost optimum does not lower the whole cost (the
+  // tangential part and the reassignment are not in the closed form).
+  for (double step : {1.0, 0.5, 0.25}) {
+    const Point moved(old.x() + step * (target.x - old.x()), old.y() + step * (target.y - old.y()));
+    if (moved == old) return false;
+    bool in_kernel = true;
+    for (int i = 0; i < k && in_kernel; ++i)
+      in_kernel = is_ccw(moved, star_.ring[i]->point(), star_.ring[(i + 1) % k]->point());
+    if (!in_kernel) continue;
+    vh_[v]->set_point(moved);
+    bool ok = true;
+    const double new_cost = evaluate_region(ok);
+    if (ok && new_cost < old_cost) {
+      commit_region();
+      ++stats_.relocations;
+      return true;
+    }
     vh_[v]->set_point(old);
-    return false;
   }
-  commit_region();
-  ++stats_.relocations;
-  return true;
+  return false;
 }
 
 // --- Queues (Sec. 3.3 and 3.6.2) ---------------------------------------------------------------
@@ -727,6 +734,14 @@ ReconstructResult Engine::run() {
     if (opt_.progress && stats_.collapses >= next_report) {
       opt_.progress(stats_.collapses, expected);
       next_report = stats_.collapses + std::max<size_t>(1, expected / 200);
+    }
+  }
+  // A few rounds of relocation of every vertex at the end (each move lowers the cost).
+  if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
+    for (size_t round = 0; round < opt_.final_relocation_rounds; ++round) {
+      size_t moved = 0;
+      for (int v : std::vector<int>(dense_)) moved += relocate(v) ? 1 : 0;
+      if (moved == 0) break;
     }
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
