@@ -1,9 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(otvec_test_helpers STATIC helpers.cpp)
+add_library(otvec_test_helpers STATIC helpers.cpp image_helpers.cpp)
 target_include_directories(otvec_test_helpers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(otvec_test_helpers PUBLIC otvec::otvec GTest::gtest PRIVATE CGAL::CGAL)
+target_link_libraries(otvec_test_helpers PUBLIC otvec::otvec GTest::gtest ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
+target_include_directories(otvec_test_helpers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 function(otvec_test name)
   add_executable(${name} ${name}.cpp)
@@ -16,3 +17,10 @@ otvec_test(point_set_test)
 otvec_test(transport_cost_test)
 otvec_test(reconstruct_test)
 otvec_test(cgal_agreement_test CGAL::CGAL)
+otvec_test(raster_test)
+find_package(tinyxml2 REQUIRED)
+otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+
+otvec_test(cli_test nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")
+add_dependencies(cli_test otvec_cli)

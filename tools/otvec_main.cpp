@@ -222,6 +222,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   eo.sample_size = s.sample;
   eo.init_points = s.init_points;
   eo.seed = s.seed;
+  eo.keep_triangulation = s.debug_layer;
   double diag = 0;
   {
     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;

@@ -7,11 +7,14 @@
 
 #include <cairo-pdf.h>
 #include <cairo-ps.h>
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace otvec {
@@ -56,86 +59,152 @@ View make_view(const ExportInput& in, const ExportOptions& opt) {
   return v;
 }
 
-void set_caps(cairo_t* cr, const std::string& caps) {
-  if (caps == "butt") {
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-  } else if (caps == "square") {
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-  } else if (caps == "round") {
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  } else {
+// What drawing needs of a backend: paths, strokes and dots in page points.
+class Painter {
+public:
+  virtual ~Painter() = default;
+  virtual void background(const Rgb& c) = 0;
+  virtual void move_to(double x, double y) = 0;
+  virtual void line_to(double x, double y) = 0;
+  virtual void close() = 0;
+  // Strokes the path built since the last stroke.
+  virtual void stroke(const Rgb& c, double width, double alpha = 1) = 0;
+  virtual void dot(double x, double y, double r, const Rgb& c, double alpha = 1) = 0;
+};
+
+void check_caps(const std::string& caps) {
+  if (caps != "round" && caps != "butt" && caps != "square")
     throw InvalidInput("line caps '" + caps + "' are not round, butt or square");
-  }
 }
 
-void segment(cairo_t* cr, const View& v, Vec2 a, Vec2 b) {
+class CairoPainter : public Painter {
+public:
+  CairoPainter(cairo_t* cr, const std::string& caps) : cr_(cr) {
+    const bool round = caps == "round";
+    cairo_set_line_cap(cr, round ? CAIRO_LINE_CAP_ROUND : caps == "butt" ? CAIRO_LINE_CAP_BUTT : CAIRO_LINE_CAP_SQUARE);
+    cairo_set_line_join(cr, round ? CAIRO_LINE_JOIN_ROUND : CAIRO_LINE_JOIN_MITER);
+  }
+  void background(const Rgb& c) override {
+    cairo_set_source_rgb(cr_, c.r, c.g, c.b);
+    cairo_paint(cr_);
+  }
+  void move_to(double x, double y) override { cairo_move_to(cr_, x, y); }
+  void line_to(double x, double y) override { cairo_line_to(cr_, x, y); }
+  void close() override { cairo_close_path(cr_); }
+  void stroke(const Rgb& c, double width, double alpha) override {
+    cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
+    cairo_set_line_width(cr_, width);
+    cairo_stroke(cr_);
+  }
+  void dot(double x, double y, double r, const Rgb& c, double alpha) override {
+    cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
+    cairo_new_sub_path(cr_);
+    cairo_arc(cr_, x, y, r, 0, 2 * M_PI);
+    cairo_fill(cr_);
+  }
+
+private:
+  cairo_t* cr_;
+};
+
+// SVG written directly, with full-precision coordinates (cairo rounds to 1/256 pt).
+class SvgPainter : public Painter {
+public:
+  SvgPainter(std::ostream& out, double w, double h, const std::string& caps) : out_(out) {
+    out_ << std::setprecision(10);
+    out_ << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << w << "pt\" height=\"" << h
+         << "pt\" viewBox=\"0 0 " << w << ' ' << h << "\">\n"
+         << "<g fill=\"none\" stroke-linecap=\"" << caps << "\" stroke-linejoin=\""
+         << (caps == "round" ? "round" : "miter") << "\">\n";
+    w_ = w;
+    h_ = h;
+  }
+  ~SvgPainter() override = default;
+  void finish() { out_ << "</g>\n</svg>\n"; }
+  void background(const Rgb& c) override {
+    out_ << "<rect x=\"0\" y=\"0\" width=\"" << w_ << "\" height=\"" << h_ << "\" fill=\"" << hex(c) << "\" stroke=\"none\"/>\n";
+  }
+  void move_to(double x, double y) override { d_ << (d_.tellp() > 0 ? " M " : "M ") << x << ' ' << y; }
+  void line_to(double x, double y) override { d_ << " L " << x << ' ' << y; }
+  void close() override { d_ << " Z"; }
+  void stroke(const Rgb& c, double width, double alpha) override {
+    const std::string d = d_.str();
+    d_.str("");
+    d_.clear();
+    if (d.empty()) return;
+    out_ << "<path stroke=\"" << hex(c) << "\" stroke-width=\"" << width << '"';
+    if (alpha < 1) out_ << " stroke-opacity=\"" << alpha << '"';
+    out_ << " d=\"" << d << "\"/>\n";
+  }
+  void dot(double x, double y, double r, const Rgb& c, double alpha) override {
+    out_ << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"" << r << "\" fill=\"" << hex(c) << "\" stroke=\"none\"";
+    if (alpha < 1) out_ << " fill-opacity=\"" << alpha << '"';
+    out_ << "/>\n";
+  }
+
+private:
+  static std::string hex(const Rgb& c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", int(std::lround(c.r * 255)), int(std::lround(c.g * 255)),
+                  int(std::lround(c.b * 255)));
+    return buf;
+  }
+  std::ostream& out_;
+  std::ostringstream d_;
+  double w_ = 0, h_ = 0;
+  // (d_ is reset per stroke)
+};
+
+void segment(Painter& p, const View& v, Vec2 a, Vec2 b) {
   double x, y;
   v.to_page(a.x, a.y, x, y);
-  cairo_move_to(cr, x, y);
+  p.move_to(x, y);
   v.to_page(b.x, b.y, x, y);
-  cairo_line_to(cr, x, y);
+  p.line_to(x, y);
 }
 
-void draw_edges(cairo_t* cr, const View& v, const Reconstruction& r, const std::vector<ResultEdge>& edges) {
-  for (const ResultEdge& e : edges) segment(cr, v, r.vertices[e.a], r.vertices[e.b]);
+void draw_edges(Painter& p, const View& v, const Reconstruction& r, const std::vector<ResultEdge>& edges) {
+  for (const ResultEdge& e : edges) segment(p, v, r.vertices[e.a], r.vertices[e.b]);
 }
 
 // The debug layer of thesis Fig. 3.1: points, ghost edges, filtered and kept solid edges.
-void draw_debug(cairo_t* cr, const View& v, const ExportInput& in) {
+void draw_debug(Painter& p, const View& v, const ExportInput& in) {
   const Reconstruction& r = in.result;
   double max_mass = 0;
-  for (const WeightedPoint& p : in.input.points) max_mass = std::max(max_mass, p.mass);
-  cairo_set_source_rgba(cr, 0.45, 0.45, 0.45, 0.6);
-  for (const WeightedPoint& p : in.input.points) {
+  for (const WeightedPoint& q : in.input.points) max_mass = std::max(max_mass, q.mass);
+  for (const WeightedPoint& q : in.input.points) {
     double x, y;
-    v.to_page(p.x, p.y, x, y);
-    const double rad = std::max(0.15, 0.6 * std::sqrt(p.mass / max_mass)) * v.scale;
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, x, y, rad, 0, 2 * M_PI);
+    v.to_page(q.x, q.y, x, y);
+    p.dot(x, y, std::max(0.15, 0.6 * std::sqrt(q.mass / max_mass)) * v.scale, {0.45, 0.45, 0.45}, 0.6);
   }
-  cairo_fill(cr);
-  cairo_set_line_width(cr, 0.3 * v.scale);
-  cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
-  for (const Segment& s : r.ghost_edges) segment(cr, v, s.a, s.b);
-  cairo_stroke(cr);
-  cairo_set_line_width(cr, 1.2 * v.scale);
-  cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
-  draw_edges(cr, v, r, r.filtered_edges);
-  cairo_stroke(cr);
-  cairo_set_source_rgb(cr, 0.1, 0.65, 0.2);
-  draw_edges(cr, v, r, r.edges);
-  cairo_stroke(cr);
+  for (const Segment& s : r.ghost_edges) segment(p, v, s.a, s.b);
+  p.stroke({0.8, 0.8, 0.8}, 0.3 * v.scale);
+  draw_edges(p, v, r, r.filtered_edges);
+  p.stroke({0.85, 0.1, 0.1}, 1.2 * v.scale);
+  draw_edges(p, v, r, r.edges);
+  p.stroke({0.1, 0.65, 0.2}, 1.2 * v.scale);
 }
 
-// Draws the whole page onto a cairo context.
-void draw(cairo_t* cr, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque_page) {
+// Draws the whole page.
+void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque_page) {
   const Reconstruction& r = in.result;
-  set_caps(cr, opt.round_caps);
-  if (!opt.background.empty() || opaque_page) {
-    const Rgb bg = opt.background.empty() ? Rgb{1, 1, 1} : parse_color(opt.background);
-    cairo_set_source_rgb(cr, bg.r, bg.g, bg.b);
-    cairo_paint(cr);
-  }
-  if (opt.debug_layer) draw_debug(cr, v, in);
+  if (!opt.background.empty() || opaque_page) p.background(opt.background.empty() ? Rgb{1, 1, 1} : parse_color(opt.background));
+  if (opt.debug_layer) draw_debug(p, v, in);
   const Rgb ink = opt.debug_layer ? Rgb{0.1, 0.65, 0.2} : parse_color(opt.color);
-  cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
   if (!opt.debug_layer) {
-    for (const Polyline& p : chain_polylines(r)) {
-      double w = opt.auto_width ? polyline_width(r, p) : opt.stroke_width;
-      if (!(w > 0)) w = opt.auto_width ? 1.0 : opt.stroke_width;
-      cairo_set_line_width(cr, w * v.scale);
+    for (const Polyline& pl : chain_polylines(r)) {
+      double w = opt.auto_width ? polyline_width(r, pl) : opt.stroke_width;
+      if (!(w > 0)) w = 1.0;
       double x, y;
-      v.to_page(r.vertices[p.vertices[0]].x, r.vertices[p.vertices[0]].y, x, y);
-      cairo_move_to(cr, x, y);
-      for (size_t i = 1; i < p.vertices.size(); ++i) {
-        v.to_page(r.vertices[p.vertices[i]].x, r.vertices[p.vertices[i]].y, x, y);
-        cairo_line_to(cr, x, y);
+      v.to_page(r.vertices[pl.vertices[0]].x, r.vertices[pl.vertices[0]].y, x, y);
+      p.move_to(x, y);
+      for (size_t i = 1; i < pl.vertices.size(); ++i) {
+        v.to_page(r.vertices[pl.vertices[i]].x, r.vertices[pl.vertices[i]].y, x, y);
+        p.line_to(x, y);
       }
-      if (p.closed) cairo_close_path(cr);
-      cairo_stroke(cr);
+      if (pl.closed) p.close();
+      p.stroke(ink, w * v.scale);
     }
   }
   if (opt.draw_isolated || opt.debug_layer) {
@@ -146,11 +215,8 @@ void draw(cairo_t* cr, const View& v, const ExportInput& in, const ExportOptions
       if (iv.mass < opt.min_isolated_mass || !(max_mass > 0)) continue;
       double x, y;
       v.to_page(iv.position.x, iv.position.y, x, y);
-      // Area proportional to mass: the heaviest dot has a diameter of twice the stroke width.
-      const double rad = base * std::sqrt(iv.mass / max_mass) * v.scale;
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, x, y, rad, 0, 2 * M_PI);
-      cairo_fill(cr);
+      // Area proportional to mass: the heaviest dot is twice the stroke width across.
+      p.dot(x, y, base * std::sqrt(iv.mass / max_mass) * v.scale, ink);
     }
   }
 }
@@ -163,7 +229,6 @@ void write_vector(const std::string& file, Format f, const ExportInput& in, cons
   const View v = make_view(in, opt);
   cairo_surface_t* s = nullptr;
   switch (f) {
-    case Format::Svg: s = cairo_svg_surface_create(file.c_str(), v.w_pt(), v.h_pt()); break;
     case Format::Pdf: s = cairo_pdf_surface_create(file.c_str(), v.w_pt(), v.h_pt()); break;
     case Format::Ps:
     case Format::Eps:
@@ -175,7 +240,8 @@ void write_vector(const std::string& file, Format f, const ExportInput& in, cons
   check(cairo_surface_status(s), "cannot create the page");
   cairo_t* cr = cairo_create(s);
   try {
-    draw(cr, v, in, opt, false);
+    CairoPainter painter(cr, opt.round_caps);
+    draw(painter, v, in, opt, false);
   } catch (...) {
     cairo_destroy(cr);
     cairo_surface_destroy(s);
@@ -196,7 +262,8 @@ void write_png(const std::string& file, const ExportInput& in, const ExportOptio
   check(cairo_surface_status(s), "cannot create the image");
   cairo_t* cr = cairo_create(s);
   try {
-    draw(cr, v, in, opt, true);
+    CairoPainter painter(cr, opt.round_caps);
+    draw(painter, v, in, opt, true);
   } catch (...) {
     cairo_destroy(cr);
     cairo_surface_destroy(s);
@@ -208,40 +275,33 @@ void write_png(const std::string& file, const ExportInput& in, const ExportOptio
   check(st, "cannot write the PNG");
 }
 
-cairo_status_t to_stream(void* closure, const unsigned char* data, unsigned int length) {
-  auto* out = static_cast<std::ostream*>(closure);
-  out->write(reinterpret_cast<const char*>(data), length);
-  return out->good() ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
-}
-
 } // namespace
 
 void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& opt) {
+  check_caps(opt.round_caps);
   const View v = make_view(in, opt);
-  cairo_surface_t* s = cairo_svg_surface_create_for_stream(to_stream, &out, v.w_pt(), v.h_pt());
-  cairo_t* cr = cairo_create(s);
-  try {
-    draw(cr, v, in, opt, false);
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
-    throw;
-  }
-  cairo_destroy(cr);
-  cairo_surface_finish(s);
-  const cairo_status_t st = cairo_surface_status(s);
-  cairo_surface_destroy(s);
-  if (st != CAIRO_STATUS_SUCCESS) throw IoError(std::string("cannot write SVG to the output: ") + cairo_status_to_string(st));
+  SvgPainter painter(out, v.w_pt(), v.h_pt(), opt.round_caps);
+  draw(painter, v, in, opt, false);
+  painter.finish();
+  if (!out) throw IoError("cannot write SVG: write error");
 }
 
 void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& opt) {
   // Check the options before touching the file system.
   make_view(in, opt);
+  check_caps(opt.round_caps);
   if (!opt.background.empty()) parse_color(opt.background);
   parse_color(opt.color);
   detail::write_atomically(path, [&](const std::string& temp) {
     switch (format) {
-      case Format::Svg:
+      case Format::Svg: {
+        std::ofstream f(temp);
+        if (!f) throw std::runtime_error("cannot open for writing");
+        write_svg(f, in, opt);
+        f.close();
+        if (!f) throw std::runtime_error("write error (disk full?)");
+        break;
+      }
       case Format::Pdf:
       case Format::Ps:
       case Format::Eps: write_vector(temp, format, in, opt); break;

@@ -66,6 +66,7 @@ inline double unit(T v) {
 // Luminance (ITU-R 601, as OpenCV's gray conversion) and alpha of every pixel, row by row.
 struct Pixels {
   const cv::Mat& img;
+  double page = 1;  // tone of transparent pixels
   template <class Fn>
   void for_each_row(int row, Fn&& fn) const {
     switch (img.depth()) {
@@ -87,7 +88,11 @@ struct Pixels {
         lum = 0.114 * unit(p[0]) + 0.587 * unit(p[1]) + 0.299 * unit(p[2]);  // BGR
         if (c == 4) alpha = unit(p[3]);
       }
-      fn(x, std::clamp(lum, 0.0, 1.0), std::clamp(alpha, 0.0, 1.0));
+      lum = std::clamp(lum, 0.0, 1.0);
+      alpha = std::clamp(alpha, 0.0, 1.0);
+      // Transparent pixels are page: composite over the page tone (white, or black for light ink).
+      if (alpha < 1) lum = alpha * lum + (1 - alpha) * page;
+      fn(x, lum, alpha);
     }
   }
 };
@@ -279,7 +284,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   RasterPoints out;
   out.points.width = frame_w;
   out.points.height = frame_h;
-  Pixels px{img};
+  Pixels px{img, opt.polarity == Polarity::LightInk ? 0.0 : 1.0};
 
   // Mass of every pixel, by mode: either computed on the fly from the rows, or from a full map.
   cv::Mat mass_map;  // CV_32F, when the mode needs whole-image filtering
@@ -290,7 +295,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
       std::array<double, kBins> hist{};
       double total = 0;
       for (int r = 0; r < img.rows; ++r)
-        px.for_each_row(r, [&](int, double lum, double a) { hist[bin_of(lum)] += a; total += a; });
+        px.for_each_row(r, [&](int, double lum, double) { hist[bin_of(lum)] += 1; total += 1; });
       double acc = 0;
       int median = kBins - 1;
       for (int i = 0; i < kBins; ++i) {
@@ -302,36 +307,29 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
       dark_ink = opt.polarity == Polarity::DarkInk;
     }
     if (opt.background_radius > 0) {
-      cv::Mat lum(img.rows, img.cols, CV_32F), alpha(img.rows, img.cols, CV_32F);
+      cv::Mat lum(img.rows, img.cols, CV_32F);
       for (int r = 0; r < img.rows; ++r) {
         float* l = lum.ptr<float>(r);
-        float* a = alpha.ptr<float>(r);
-        px.for_each_row(r, [&](int x, double v, double al) { l[x] = static_cast<float>(v); a[x] = static_cast<float>(al); });
+        px.for_each_row(r, [&](int x, double v, double) { l[x] = static_cast<float>(v); });
       }
       const cv::Mat bg = estimate_background(lum, opt.background_radius / unit_len, dark_ink);
       mass_map.create(img.rows, img.cols, CV_32F);
       for (int r = 0; r < img.rows; ++r) {
         const float* l = lum.ptr<float>(r);
         const float* b = bg.ptr<float>(r);
-        const float* a = alpha.ptr<float>(r);
         float* m = mass_map.ptr<float>(r);
         for (int x = 0; x < img.cols; ++x) {
           // Ink measured against the local page: 0 on the page, 1 at full contrast.
           double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
-          m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0) * a[x]);
+          m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0));
         }
       }
     }
   } else {
-    cv::Mat lum(img.rows, img.cols, CV_32F), alpha(img.rows, img.cols, CV_32F);
+    cv::Mat lum(img.rows, img.cols, CV_32F);
     for (int r = 0; r < img.rows; ++r) {
       float* l = lum.ptr<float>(r);
-      float* a = alpha.ptr<float>(r);
-      px.for_each_row(r, [&](int x, double v, double al) {
-        // Transparent pixels count as background: a white page.
-        l[x] = static_cast<float>(al * v + (1 - al));
-        a[x] = static_cast<float>(al);
-      });
+      px.for_each_row(r, [&](int x, double v, double) { l[x] = static_cast<float>(v); });
     }
     if (opt.blur > 0) cv::GaussianBlur(lum, lum, cv::Size(), opt.blur / unit_len);
     cv::Mat gx, gy;
@@ -354,7 +352,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
         const float* m = mass_map.ptr<float>(r);
         for (int x = 0; x < img.cols; ++x) fn(x, r, static_cast<double>(m[x]));
       } else {
-        px.for_each_row(r, [&](int x, double lum, double a) { fn(x, r, (dark_ink ? 1 - lum : lum) * a); });
+        px.for_each_row(r, [&](int x, double lum, double) { fn(x, r, dark_ink ? 1 - lum : lum); });
       }
     }
   };

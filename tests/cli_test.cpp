@@ -1,0 +1,204 @@
+// The otvec command line, run as a user would run it.
+#include "image_helpers.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sys/wait.h>
+
+using namespace otvec::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = std::string(OTVEC_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string drawing(const TempDir& dir, const std::string& name = "drawing.png") {
+  cv::Mat img(120, 160, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 20}, {130, 95}, cv::Scalar(0), 3);
+  cv::line(img, {20, 20}, {130, 95}, cv::Scalar(0), 3);
+  return write_image(dir, name, img);
+}
+
+std::string point_set(const TempDir& dir) {
+  const std::string p = dir.path("square.xy");
+  std::ofstream out(p);
+  // A square outline, slightly noisy (CGAL's package stalls on exactly collinear points).
+  for (int i = 0; i < 100; ++i) {
+    const double t = i / 100.0, e = 0.01 * std::sin(37.0 * i);
+    out << 10 * t << ' ' << e << '\n' << 10 + e << ' ' << 10 * t << '\n' << 10 - 10 * t << ' ' << 10 + e << '\n'
+        << e << ' ' << 10 - 10 * t << '\n';
+  }
+  return p;
+}
+
+size_t count_lines(const std::string& file) {
+  std::ifstream in(file);
+  size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) n += !line.empty();
+  return n;
+}
+
+size_t count_in_file(const std::string& file, const std::string& what) {
+  std::ifstream in(file);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t n = 0;
+  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+} // namespace
+
+// Every output format, from an image and from a point set; the stats match the outputs.
+TEST(Cli, WritesEveryFormatAndStats) {
+  TempDir dir;
+  for (const std::string& in : {drawing(dir), point_set(dir)}) {
+    std::string args = in;
+    for (const char* ext : {"svg", "pdf", "ps", "eps", "png", "txt", "json", "dxf"}) args += " -o " + dir.path(std::string("out.") + ext);
+    args += " --stats " + dir.path("stats.json") + (in.ends_with(".xy") ? " -n 4" : "");
+    const Outcome r = run(args);
+    ASSERT_EQ(r.code, 0) << r.out;
+    for (const char* ext : {"svg", "pdf", "ps", "eps", "png", "txt", "json", "dxf"})
+      EXPECT_GT(fs::file_size(dir.path(std::string("out.") + ext)), 0u) << ext;
+    const nlohmann::json st = nlohmann::json::parse(std::ifstream(dir.path("stats.json")));
+    for (const char* key : {"input", "points", "total_mass", "vertices", "edges", "isolated_vertices", "polylines", "cost",
+                            "normal_cost", "tangential_cost", "seconds", "engine", "options"})
+      EXPECT_TRUE(st.contains(key)) << key;
+    for (const char* key : {"load", "triangulate", "simplify", "export", "total"}) EXPECT_TRUE(st["seconds"].contains(key));
+    EXPECT_EQ(st["edges"].get<size_t>(), count_lines(dir.path("out.txt")));
+    EXPECT_EQ(st["polylines"].get<size_t>(), count_in_file(dir.path("out.svg"), "<path"));
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.path("out.json")));
+    EXPECT_EQ(j["edges"].size(), st["edges"].get<size_t>());
+    EXPECT_EQ(j["vertices"].size(), st["vertices"].get<size_t>());
+    if (in.ends_with(".xy")) {
+      EXPECT_EQ(st["vertices"].get<size_t>(), 4u);
+    }
+  }
+}
+
+// The default: `otvec drawing.png` writes drawing.svg beside it, with no option at all.
+TEST(Cli, DefaultsJustWork) {
+  TempDir dir;
+  const std::string in = drawing(dir);
+  const Outcome r = run(in + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir.path("drawing.svg")));
+  EXPECT_GE(count_in_file(dir.path("drawing.svg"), "<path"), 1u);
+}
+
+// --levels writes one file per level, with decreasing vertex counts.
+TEST(Cli, LevelsWriteOneFilePerLevel) {
+  TempDir dir;
+  const Outcome r = run(point_set(dir) + " -n 4 --levels 40,12 -o " + dir.path("sq.json") + " --stats " + dir.path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  size_t last = 1u << 30;
+  for (const char* f : {"sq-40.json", "sq-12.json", "sq.json"}) {
+    ASSERT_TRUE(fs::exists(dir.path(f))) << f;
+    const size_t nv = nlohmann::json::parse(std::ifstream(dir.path(f)))["vertices"].size();
+    EXPECT_LT(nv, last) << f;
+    last = nv;
+  }
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.path("sq-40.json")))["vertices"].size(), 40u);
+}
+
+// Several inputs with -O and -j 2: one output per input.
+TEST(Cli, SeveralInputsInParallel) {
+  TempDir dir;
+  fs::create_directory(dir.path("out"));
+  const std::string a = drawing(dir, "a.png"), b = drawing(dir, "b.png"), c = point_set(dir);
+  const Outcome r = run(a + " " + b + " " + c + " -O " + dir.path("out") + " -f svg -f json -j 2 -q --stats " + dir.path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"a.svg", "a.json", "b.svg", "b.json", "square.svg", "square.json"})
+    EXPECT_TRUE(fs::exists(dir.path(std::string("out/") + f))) << f;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.path("s.json"))).size(), 3u);
+}
+
+// --engine cgal runs CGAL's package and reports the same statistics.
+TEST(Cli, CgalEngineRuns) {
+  TempDir dir;
+  const Outcome r = run(point_set(dir) + " --engine cgal -n 4 -o " + dir.path("c.svg") + " --stats " + dir.path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json st = nlohmann::json::parse(std::ifstream(dir.path("s.json")));
+  EXPECT_EQ(st["engine"], "cgal");
+  EXPECT_EQ(st["vertices"].get<size_t>(), 4u);
+  EXPECT_GT(st["cost"].get<double>(), 0);
+}
+
+// Standard input and standard output.
+TEST(Cli, StdinAndStdout) {
+  TempDir dir;
+  const Outcome r = run("- -n 4 -o - < " + point_set(dir));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("<svg"), std::string::npos);
+  EXPECT_NE(r.out.find("</svg>"), std::string::npos);
+}
+
+// Each bad input or option: its exit code, a message naming the problem, no output file.
+TEST(Cli, ErrorsHaveCodesAndLeaveNoFile) {
+  TempDir dir;
+  const std::string out = dir.path("out.svg");
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  { std::ofstream(dir.path("notimage.png")) << "hello"; }
+  { std::ofstream(dir.path("bad.xy")) << "1 2\n3 x\n"; }
+  { std::ofstream(dir.path("empty.xy")); }
+  const std::string img = drawing(dir);
+  fs::create_directory(dir.path("folder.svg"));
+  cv::Mat faint(40, 40, CV_8UC1, cv::Scalar(255));
+  cv::line(faint, {5, 5}, {35, 30}, cv::Scalar(200), 3);
+  const std::string faint_png = write_image(dir, "faint.png", faint);
+  const std::vector<Case> cases = {
+      {dir.path("missing.png") + " -o " + out, 2, "missing.png': no such file"},
+      {dir.path("notimage.png") + " -o " + out, 2, "not an image"},
+      {dir.path("bad.xy") + " -o " + out, 2, "line 2"},
+      {dir.path("empty.xy") + " -o " + out, 2, "no points"},
+      {img + " --threshold 2 -o " + out, 1, "--threshold"},
+      {faint_png + " --threshold 0.5 -o " + out, 2, "lower --threshold"},
+      {img + " --no-such-option -o " + out, 1, "no-such-option"},
+      {img + " -o " + dir.path("out.xyz"), 1, "unknown extension"},
+      {img + " --mode sideways -o " + out, 1, "mode"},
+      {img + " --crop 1,2,3 -o " + out, 1, "--crop"},
+      {img + " --color red -o " + out, 1, "#rrggbb"},
+      {img + " -o " + dir.path("nowhere/out.svg"), 3, "nowhere/out.svg"},
+      {img + " -o " + dir.path("folder.svg"), 3, "folder"},
+      {"", 1, "INPUT"},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = run(c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+    EXPECT_FALSE(fs::exists(dir.path("out.xyz")));
+  }
+  // --help lists options with defaults, --version prints it.
+  const Outcome help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--tolerance"), std::string::npos);
+  EXPECT_NE(help.out.find("--stroke-width"), std::string::npos);
+  const Outcome version = run("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_NE(version.out.find("otvec"), std::string::npos);
+}

@@ -1,0 +1,264 @@
+// The raster front end on images drawn with OpenCV.
+#include "image_helpers.h"
+#include "otvec/errors.h"
+#include "otvec/raster.h"
+#include "otvec/reconstruct.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <fstream>
+
+using namespace otvec;
+using namespace otvec::test;
+
+namespace {
+
+RasterOptions gray() { return RasterOptions{}; }
+
+std::string error_of(const std::string& path, const RasterOptions& o = gray()) {
+  try {
+    read_image_points(path, o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool same_points(const PointSet& a, const PointSet& b) {
+  if (a.points.size() != b.points.size()) return false;
+  for (size_t i = 0; i < a.points.size(); ++i)
+    if (a.points[i].x != b.points[i].x || a.points[i].y != b.points[i].y ||
+        std::abs(a.points[i].mass - b.points[i].mass) > 1e-12)
+      return false;
+  return true;
+}
+
+} // namespace
+
+// A black line on white gives points along it whose weighted centroid is on the line, in the
+// pixel-centre frame; the inverted image (light line on dark) gives the same points.
+TEST(Raster, GrayLineCentroidLiesOnTheLine) {
+  TempDir dir;
+  cv::Mat img(60, 100, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {10, 30}, {90, 30}, cv::Scalar(0), 3);
+  const RasterPoints rp = read_image_points(write_image(dir, "line.png", img), gray());
+  EXPECT_EQ(rp.points.width, 100);
+  EXPECT_EQ(rp.points.height, 60);
+  double m = 0, cy = 0;
+  for (const WeightedPoint& p : rp.points.points) {
+    m += p.mass;
+    cy += p.mass * p.y;
+    EXPECT_NEAR(p.y, 30.5, 2.01);
+    EXPECT_GE(p.x, 7.5);
+    EXPECT_LE(p.x, 93.5);
+  }
+  EXPECT_NEAR(cy / m, 30.5, 1e-9);
+  cv::Mat inv = 255 - img;
+  const RasterPoints ri = read_image_points(write_image(dir, "inv.png", inv), gray());
+  EXPECT_TRUE(ri.inverted);
+  EXPECT_FALSE(rp.inverted);
+  EXPECT_TRUE(same_points(rp.points, ri.points));
+}
+
+// A filled white square on black in gradient mode: points on its four sides, none inside.
+TEST(Raster, GradientFindsTheSidesOfASquare) {
+  TempDir dir;
+  cv::Mat img(100, 100, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(img, {20, 20}, {79, 79}, cv::Scalar(255), cv::FILLED);
+  RasterOptions o;
+  o.mode = RasterMode::Gradient;
+  o.threshold_kind = ThresholdKind::Value;
+  o.threshold = 0.1;
+  const RasterPoints rp = read_image_points(write_image(dir, "sq.png", img), o);
+  ASSERT_FALSE(rp.points.points.empty());
+  int sides[4] = {0, 0, 0, 0};
+  for (const WeightedPoint& p : rp.points.points) {
+    const double d = std::min({std::abs(p.x - 20), std::abs(p.x - 80), std::abs(p.y - 20), std::abs(p.y - 80)});
+    EXPECT_LE(d, 2.0) << p.x << " " << p.y;
+    if (std::abs(p.x - 20) <= 2) sides[0]++;
+    if (std::abs(p.x - 80) <= 2) sides[1]++;
+    if (std::abs(p.y - 20) <= 2) sides[2]++;
+    if (std::abs(p.y - 80) <= 2) sides[3]++;
+  }
+  for (int s : sides) EXPECT_GT(s, 50);
+}
+
+// A threshold of 0.5 drops exactly the pixels below it; Otsu separates a two-level image.
+TEST(Raster, ThresholdsKeepWhatTheySay) {
+  TempDir dir;
+  cv::Mat img(10, 10, CV_8UC1, cv::Scalar(255));
+  for (int i = 0; i < 10; ++i) img.at<uint8_t>(i, i) = static_cast<uint8_t>(255 - 25 * i);  // ink 0 .. 0.88
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Value;
+  o.threshold = 0.5;
+  const RasterPoints rp = read_image_points(write_image(dir, "ramp.png", img), o);
+  int expected = 0;
+  for (int i = 0; i < 10; ++i) expected += (1 - (255 - 25 * i) / 255.0) >= 0.5 ? 1 : 0;
+  EXPECT_EQ(static_cast<int>(rp.points.points.size()), expected);
+  for (const WeightedPoint& p : rp.points.points) EXPECT_GE(p.mass, 0.5);
+  // Two levels: page at 0.9 ink... a light-gray page (ink 0.2) with darker strokes (ink 0.7).
+  cv::Mat two(40, 40, CV_8UC1, cv::Scalar(204));
+  cv::rectangle(two, {5, 5}, {14, 34}, cv::Scalar(77), cv::FILLED);
+  RasterOptions ot;
+  ot.threshold_kind = ThresholdKind::Otsu;
+  ot.polarity = Polarity::DarkInk;
+  const RasterPoints ro = read_image_points(write_image(dir, "two.png", two), ot);
+  EXPECT_EQ(ro.points.points.size(), 10u * 30u);
+  EXPECT_GT(ro.threshold, 0.2);
+  EXPECT_LT(ro.threshold, 0.7);
+  ot.binary = true;
+  for (const WeightedPoint& p : read_image_points(dir.path("two.png"), ot).points.points) EXPECT_EQ(p.mass, 1.0);
+}
+
+// max_points caps the count; the same seed gives the same subset, another seed another one.
+TEST(Raster, MaxPointsIsASeededSubset) {
+  TempDir dir;
+  cv::Mat img(50, 50, CV_8UC1, cv::Scalar(255));
+  cv::circle(img, {25, 25}, 15, cv::Scalar(0), 3);
+  const std::string path = write_image(dir, "c.png", img);
+  RasterOptions o;
+  o.max_points = 100;
+  o.seed = 5;
+  const RasterPoints a = read_image_points(path, o), b = read_image_points(path, o);
+  EXPECT_EQ(a.points.points.size(), 100u);
+  EXPECT_GT(a.kept_pixels, 100u);
+  EXPECT_TRUE(same_points(a.points, b.points));
+  o.seed = 6;
+  EXPECT_FALSE(same_points(a.points, read_image_points(path, o).points));
+}
+
+// 16-bit and alpha images give the same points as their 8-bit opaque equivalents.
+TEST(Raster, SixteenBitAndAlphaMatchEightBit) {
+  TempDir dir;
+  cv::Mat img(40, 60, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::line(img, {5, 10}, {55, 30}, cv::Scalar(40, 80, 120), 2, cv::LINE_AA);
+  const RasterPoints p8 = read_image_points(write_image(dir, "c8.png", img), gray());
+  cv::Mat img16;
+  img.convertTo(img16, CV_16UC3, 257.0);
+  const RasterPoints p16 = read_image_points(write_image(dir, "c16.png", img16), gray());
+  EXPECT_TRUE(same_points(p8.points, p16.points));
+  // The same drawing as opaque pixels over a transparent page.
+  cv::Mat rgba(40, 60, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 60; ++x) {
+      const cv::Vec3b c = img.at<cv::Vec3b>(y, x);
+      if (c != cv::Vec3b(255, 255, 255)) rgba.at<cv::Vec4b>(y, x) = {c[0], c[1], c[2], 255};
+    }
+  const RasterPoints pa = read_image_points(write_image(dir, "ca.png", rgba), gray());
+  EXPECT_TRUE(same_points(p8.points, pa.points));
+}
+
+// Each bad input gives an error naming the file and the problem.
+TEST(Raster, BadInputsAreNamed) {
+  TempDir dir;
+  EXPECT_NE(error_of(dir.path("missing.png")).find("missing.png': no such file"), std::string::npos);
+  { std::ofstream(dir.path("text.png")) << "this is not an image\n"; }
+  EXPECT_NE(error_of(dir.path("text.png")).find("not an image"), std::string::npos);
+  { std::ofstream(dir.path("empty.png")); }
+  EXPECT_NE(error_of(dir.path("empty.png")).find("empty"), std::string::npos);
+  cv::Mat img(50, 50, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {0, 0}, {49, 49}, cv::Scalar(0), 3);
+  std::vector<uint8_t> png;
+  cv::imencode(".png", img, png);
+  png.resize(png.size() / 2);
+  { std::ofstream(dir.path("cut.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size()); }
+  EXPECT_NE(error_of(dir.path("cut.png")).find("cut.png"), std::string::npos);
+  // All white: no ink; all pixels below a threshold: the message suggests a lower one.
+  const std::string white = write_image(dir, "white.png", cv::Mat(20, 20, CV_8UC1, cv::Scalar(255)));
+  EXPECT_NE(error_of(white).find("no ink"), std::string::npos);
+  cv::Mat faint(20, 20, CV_8UC1, cv::Scalar(255));
+  cv::line(faint, {2, 2}, {17, 17}, cv::Scalar(230), 2);
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Value;
+  o.threshold = 0.5;
+  EXPECT_NE(error_of(write_image(dir, "faint.png", faint), o).find("lower --threshold"), std::string::npos);
+  EXPECT_THROW(read_image_points(dir.path("missing.png"), gray()), IoError);
+  EXPECT_THROW(read_image_points(dir.path("text.png"), gray()), InvalidInput);
+}
+
+// A header claiming a huge image is refused before decoding, with the limit in the message.
+TEST(Raster, RefusesDecompressionBombs) {
+  TempDir dir;
+  cv::Mat img(100, 100, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {0, 0}, {99, 99}, cv::Scalar(0), 3);
+  RasterOptions o;
+  o.max_pixels = 5000;
+  EXPECT_NE(error_of(write_image(dir, "big.png", img), o).find("over the limit of 5000"), std::string::npos);
+}
+
+// Crop and scale: coordinates in the crop's frame, in original pixel units.
+TEST(Raster, CropAndScaleKeepTheFrame) {
+  TempDir dir;
+  cv::Mat img(100, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {120, 40}, {139, 59}, cv::Scalar(0), cv::FILLED);
+  const std::string path = write_image(dir, "r.png", img);
+  RasterOptions o;
+  o.crop = {100, 20, 60, 60};
+  const RasterPoints c = read_image_points(path, o);
+  EXPECT_EQ(c.points.width, 60);
+  EXPECT_EQ(c.points.points.size(), 400u);
+  double cx = 0, m = 0;
+  for (const WeightedPoint& p : c.points.points) { cx += p.mass * p.x; m += p.mass; }
+  EXPECT_NEAR(cx / m, 30, 1e-9);  // the square spans 20..40 in the crop
+  o.crop = {};
+  o.scale = 0.5;
+  const RasterPoints s = read_image_points(path, o);
+  EXPECT_EQ(s.points.width, 200);
+  double sx = 0, sm = 0;
+  for (const WeightedPoint& p : s.points.points) { sx += p.mass * p.x; sm += p.mass; }
+  EXPECT_NEAR(sx / sm, 130, 0.5);
+  EXPECT_NEAR(sm, m, 0.05 * m);  // mass is per area, so it survives the downscale
+  o.crop = {150, 50, 100, 100};
+  o.scale = 1;
+  EXPECT_NE(error_of(path, o).find("crop rectangle"), std::string::npos);
+}
+
+// Stroke widths from the distance transform, and contraction onto the centreline.
+TEST(Raster, StrokeWidthsAndContraction) {
+  TempDir dir;
+  cv::Mat img(80, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 30}, {179, 40}, cv::Scalar(0), cv::FILLED);  // 11 px tall band, centre y = 35.5
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  o.contract = true;
+  const RasterPoints rp = read_image_points(write_image(dir, "band.png", img), o);
+  int on_axis = 0, inner = 0;
+  for (const WeightedPoint& p : rp.points.points) {
+    if (p.x < 30 || p.x > 170) continue;  // away from the ends
+    ++inner;
+    EXPECT_NEAR(p.width, 11, 1.0);
+    if (std::abs(p.y - 35.5) < 0.01) ++on_axis;
+  }
+  EXPECT_EQ(on_axis, inner);
+  cv::rectangle(img, {20, 30}, {179, 41}, cv::Scalar(0), cv::FILLED);  // 12 px: the axis is between pixels
+  for (const WeightedPoint& p : read_image_points(write_image(dir, "band12.png", img), o).points.points) {
+    if (p.x > 30 && p.x < 170) {
+      EXPECT_NEAR(p.y, 36, 0.01);
+    }
+  }
+}
+
+// End to end: a polygon drawn 3 px wide vectorizes to its corners within 1.5 px.
+TEST(Raster, DrawnPolygonGivesItsCorners) {
+  TempDir dir;
+  const std::vector<cv::Point> corners = {{30, 30}, {170, 40}, {150, 160}, {40, 140}};
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  o.contract = true;
+  const RasterPoints rp = read_image_points(write_image(dir, "poly.png", draw_polygon(200, 200, corners, 3)), o);
+  ReconstructOptions eo;
+  eo.target_vertices = 4;
+  const ReconstructResult res = reconstruct(rp.points.points, eo);
+  ASSERT_EQ(res.result.vertices.size(), 4u);
+  EXPECT_EQ(res.result.edges.size(), 4u);
+  for (const cv::Point& c : corners) {
+    double best = 1e300;
+    for (const Vec2& v : res.result.vertices) best = std::min(best, std::hypot(v.x - (c.x + 0.5), v.y - (c.y + 0.5)));
+    EXPECT_LT(best, 1.5) << c.x << "," << c.y;
+  }
+}
