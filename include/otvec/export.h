@@ -24,13 +24,13 @@ std::string format_extension(Format f);
 
 //! The drawing's page: which part of the input plane it shows.
 struct Page {
-  double x0 = 0, y0 = 0;          //!< input coordinates of the page's top-left (y down) or bottom-left (y up)
+  double x0 = 0, y0 = 0;          //!< input coordinates of the page's top-left corner
   double width = 0, height = 0;   //!< size in input units
-  bool y_up = false;              //!< true for point sets (math axes), false for images (y down)
+  bool y_up = false;              //!< draw with y pointing up (otvec draws every input y down, as images and SVG are)
 };
 
 //! \brief The page for an input: the image's frame when it has one, else the bounding box of the
-//! points and the result with a margin of 5% of its diagonal.
+//! points and the result with a margin of 5% of its diagonal. y points down in both.
 Page page_for(const PointSet& input, const Reconstruction& r);
 
 //! Line art options.

@@ -48,7 +48,7 @@ View make_view(const ExportInput& in, const ExportOptions& opt) {
   View v;
   v.page = page_for(in.input, in.result);
   v.scale = 72.0 / opt.dpi;
-  if (v.page.y_up) {
+  if (!in.input.has_frame()) {
     // A point set has no pixel size: give its page a readable size.
     const double side = std::max(v.page.width, v.page.height) * v.scale;
     if (side > 4000 || side < 200) v.scale *= 1000 / side;

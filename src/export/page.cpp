@@ -55,7 +55,6 @@ Page page_for(const PointSet& input, const Reconstruction& r) {
   p.y0 = y0 - margin;
   p.width = x1 - x0 + 2 * margin;
   p.height = y1 - y0 + 2 * margin;
-  p.y_up = true;
   return p;
 }
 

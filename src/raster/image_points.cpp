@@ -18,6 +18,9 @@ namespace otvec {
 namespace {
 
 constexpr int kBins = 1024;
+// A ridge pixel whose distance to the background is below this fraction of the largest distance
+// around it is a medial branch into a corner, not a stroke's axis.
+constexpr float kBranchRatio = 0.6f;
 
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw InvalidInput("cannot read '" + name + "': " + what);
@@ -171,6 +174,20 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
       if (is_ridge) not_ridge.at<uint8_t>(y, x) = 0;
     }
   }
+  // Prune the medial branches that run into corners: a ridge pixel well below the largest
+  // distance within its own inscribed circle is a branch, not the stroke's axis.
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x) {
+      if (not_ridge.at<uint8_t>(y, x)) continue;
+      const float d = D(y, x);
+      const int r = static_cast<int>(std::ceil(d)) + 1;
+      float top = d;
+      for (int yy = std::max(0, y - r); yy <= std::min(rows - 1, y + r); ++yy) {
+        const float* row = dist.ptr<float>(yy);
+        for (int xx = std::max(0, x - r); xx <= std::min(cols - 1, x + r); ++xx) top = std::max(top, row[xx]);
+      }
+      if (d < kBranchRatio * top && top - d > 1.5f) not_ridge.at<uint8_t>(y, x) = 255;
+    }
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < cols; ++x)
       if (!not_ridge.at<uint8_t>(y, x)) ridge.push_back({x, y});
@@ -192,6 +209,7 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
       const float ds = D(s.y, s.x);
       p.width = std::max(1.0, 2.0 * ds - 1.0) * unit_len;
       if (!contract) continue;
+      // The point goes to its ridge pixel, then across the stroke to the axis's sub-pixel position.
       float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
       const float to_s = std::hypot(float(s.x - x), float(s.y - y));
       float g = std::hypot(gx, gy);
@@ -208,9 +226,8 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
       const float dm = bilinear(dist, s.x - gx, s.y - gy), d0 = ds, dp = bilinear(dist, s.x + gx, s.y + gy);
       const float curve = dm - 2 * d0 + dp;
       const float peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
-      const float len = std::clamp(ds - D(y, x), 0.f, to_s + 0.5f) + peak;
-      p.x += len * gx * unit_len;
-      p.y += len * gy * unit_len;
+      p.x = (s.x + 0.5 + peak * gx) * unit_len;
+      p.y = (s.y + 0.5 + peak * gy) * unit_len;
     }
   }
 }
