@@ -238,6 +238,7 @@ TEST(Raster, StrokeWidthsAndContraction) {
   for (const WeightedPoint& p : read_image_points(write_image(dir, "band12.png", img), o).points.points) {
     if (p.x > 30 && p.x < 170) {
       EXPECT_NEAR(p.y, 36, 0.01);
+      EXPECT_NEAR(p.width, 12, 0.5);
     }
   }
 }

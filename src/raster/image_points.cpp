@@ -207,25 +207,30 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
       }
       const cv::Point s = ridge[li];
       const float ds = D(s.y, s.x);
-      p.width = std::max(1.0, 2.0 * ds - 1.0) * unit_len;
-      if (!contract) continue;
-      // The point goes to its ridge pixel, then across the stroke to the axis's sub-pixel position.
+      // Across the stroke: the gradient of D at p (or the way to s on a flat ridge).
       float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
       const float to_s = std::hypot(float(s.x - x), float(s.y - y));
       float g = std::hypot(gx, gy);
-      if (g < 0.25f) {
-        if (to_s == 0) continue;  // on a ridge with no slope: at the axis already
-        gx = s.x - x;
-        gy = s.y - y;
-        g = to_s;
+      float peak = 0;
+      if (g >= 0.25f || to_s > 0) {
+        if (g < 0.25f) {
+          gx = s.x - x;
+          gy = s.y - y;
+          g = to_s;
+        }
+        gx /= g;
+        gy /= g;
+        // The axis lies between pixels when the stroke is an even number of pixels wide: the
+        // peak of the parabola through D at s - g, s, s + g gives its offset from s along g.
+        const float dm = bilinear(dist, s.x - gx, s.y - gy), dp = bilinear(dist, s.x + gx, s.y + gy);
+        const float curve = dm - 2 * ds + dp;
+        peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
       }
-      gx /= g;
-      gy /= g;
-      // The axis lies between pixels when the stroke is an even number of pixels wide: the peak
-      // of the parabola through D at s - g, s, s + g gives its offset from s along g.
-      const float dm = bilinear(dist, s.x - gx, s.y - gy), d0 = ds, dp = bilinear(dist, s.x + gx, s.y + gy);
-      const float curve = dm - 2 * d0 + dp;
-      const float peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
+      // 2 D(s) - 1 pixels across an odd width; one more when the axis is between pixels.
+      p.width = std::max(1.0, 2.0 * ds - 1.0 + 2.0 * std::abs(peak)) * unit_len;
+      if (!contract) continue;
+      if (g < 0.25f && to_s == 0) continue;  // on a ridge with no slope: at the axis already
+      // The point goes to its ridge pixel, then across the stroke to the axis.
       p.x = (s.x + 0.5 + peak * gx) * unit_len;
       p.y = (s.y + 0.5 + peak * gy) * unit_len;
     }
