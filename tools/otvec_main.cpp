@@ -65,7 +65,7 @@ struct Settings {
   bool binary = false;
   double blur = 0;
   bool scharr = false;
-  double flatten = 0;
+  double flatten = 30;
   size_t max_points = 0;
   std::string crop;
   double scale = 1;
@@ -385,7 +385,8 @@ int main(int argc, char** argv) {
   app.add_flag("--binary", s.binary, "kept pixels get mass 1")->group(fe);
   app.add_option("--blur", s.blur, "gradient mode: Gaussian blur sigma in pixels")->group(fe);
   app.add_flag("--scharr", s.scharr, "gradient mode: Scharr instead of Sobel")->group(fe);
-  app.add_option("--flatten", s.flatten, "gray mode: flatten uneven light over a radius of R pixels (scans)")->group(fe);
+  app.add_option("--flatten", s.flatten, "gray mode: measure ink against the page estimated over a radius of R pixels "
+                                         "(uneven light, paper tone; 0: off)")->capture_default_str()->group(fe);
   app.add_option("--max-points", s.max_points, "keep a seeded random subset of at most N points")->group(fe);
   app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image")->group(fe);
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
