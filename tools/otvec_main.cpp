@@ -310,6 +310,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["seconds"] = {{"load", secs(t0, t1)},
                   {"triangulate", res.stats.seconds_triangulate},
                   {"simplify", res.stats.seconds_simplify},
+                  {"exhaustive", res.stats.seconds_exhaustive},
                   {"export", secs(t2, t3)},
                   {"total", secs(t0, t3)}};
   j["engine"] = s.engine;

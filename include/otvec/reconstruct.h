@@ -27,6 +27,7 @@ struct ReconstructOptions {
   double tangential_tolerance = 0; //!< max RMS tangential transport distance per edge; 0: off
   std::vector<size_t> levels;      //!< extra vertex counts at which to keep a result (fine to coarse)
   size_t sample_size = 10;         //!< multiple-choice sample (Sec. 3.6.2); 0: exhaustive queue throughout
+  bool lazy_updates = true;        //!< exhaustive queue: evaluate changed vertices again when they reach the top
   size_t relocation_steps = 100;   //!< relocate vertices during the last this-many collapses (Sec. 3.6.3)
   bool relocate_every_step = false;//!< relocate after every collapse
   size_t final_relocation_rounds = 5; //!< rounds of relocation of every vertex once simplification ends
@@ -95,6 +96,8 @@ struct ReconstructStats {
   double seconds_triangulate = 0;  //!< Delaunay and the initial plan
   double seconds_simplify = 0;     //!< the collapse loop, relocation included
   double seconds_extract = 0;      //!< building the results
+  double seconds_exhaustive = 0;   //!< part of seconds_simplify spent with the exhaustive queue
+  size_t exhaustive_from = 0;      //!< vertex count at which the exhaustive queue took over (0: never)
 };
 
 //! What reconstruct() returns.

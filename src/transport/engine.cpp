@@ -226,6 +226,7 @@ void Engine::build_initial_triangulation() {
   for (size_t r = 0; r < records_.size(); ++r) refresh_record(static_cast<int>(r));
   stamp_.assign(nv, 0);
   best_target_.assign(nv, -1);
+  dirty_.assign(nv, 0);
 }
 
 // --- Costs (Sec. 2.3-2.4) --------------------------------------------------------------------
@@ -290,22 +291,32 @@ double Engine::evaluate_region(bool& within_tolerance) {
   const int ne = static_cast<int>(region_.size());
   const int ns = static_cast<int>(collected_.size());
   assign_.resize(ns);
+  // The candidate segments, precomputed; edges between two pins take no points, and edges with
+  // a pin come after the others so that ties (a point on a vertex) go to an edge carrying mass.
+  segments_.clear();
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int e = 0; e < ne; ++e) {
+      RegionEdge& re = region_[e];
+      const bool pa = is_pin(re.a), pb = is_pin(re.b);
+      if ((pa && pb) || (pass == 0) == (pa || pb)) continue;
+      const Point a = pos(re.a), b = pos(re.b);
+      const double ex = b.x() - a.x(), ey = b.y() - a.y(), len2 = ex * ex + ey * ey;
+      segments_.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
+    }
+  }
   for (RegionEdge& e : region_) e.count = 0;
   for (int k = 0; k < ns; ++k) {
     const Sample& s = samples_[collected_[k]];
     int best = -1;
     double best_d = kInf;
-    bool best_touches_pin = true;
-    for (int e = 0; e < ne; ++e) {
-      const RegionEdge& re = region_[e];
-      const bool touches_pin = is_pin(re.a) || is_pin(re.b);
-      if (is_pin(re.a) && is_pin(re.b)) continue;
-      const double d = segment_distance2(s.x, s.y, pos(re.a), pos(re.b));
-      // Ties (a point on a vertex) go to an edge that can carry mass.
-      if (d < best_d || (d == best_d && best_touches_pin && !touches_pin)) {
+    for (const SegmentData& g : segments_) {
+      const double qx = s.x - g.ax, qy = s.y - g.ay;
+      const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
+      const double dx = qx - u * g.ex, dy = qy - u * g.ey;
+      const double d = dx * dx + dy * dy;
+      if (d < best_d) {
         best_d = d;
-        best = e;
-        best_touches_pin = touches_pin;
+        best = g.edge;
       }
     }
     assign_[k] = best;
@@ -597,7 +608,14 @@ bool Engine::pick_random(int& src, int& dst) {
 }
 
 // Re-evaluates the best collapse out of v for the exhaustive queue.
+// Marks v for evaluation again: now, or lazily when it reaches the top of the queue.
+void Engine::touch(int v) {
+  if (opt_.lazy_updates && heap_.contains(v)) dirty_[v] = 1;
+  else update_vertex(v);
+}
+
 void Engine::update_vertex(int v) {
+  dirty_[v] = 0;
   if (is_pin(v) || !alive_[v]) return;
   collect_star(vh_[v], star_);
   std::vector<int> neighbours;  // small; star_ is overwritten by the simulations
@@ -642,6 +660,8 @@ void Engine::collect_affected(int center) {
 
 void Engine::switch_to_exhaustive() {
   exhaustive_ = true;
+  exhaustive_since_ = Clock::now();
+  stats_.exhaustive_from = dense_.size();
   heap_.resize(vh_.size());
   for (int v : std::vector<int>(dense_)) update_vertex(v);
 }
@@ -703,6 +723,9 @@ ReconstructResult Engine::run() {
       }
       failed_rounds = 0;
     } else {
+      // Lazy updates: a vertex whose neighbourhood changed is evaluated again only when it
+      // reaches the top (its old key standing in meanwhile).
+      while (!heap_.empty() && dirty_[heap_.top()]) update_vertex(heap_.top());
       if (heap_.empty()) break;
       src = heap_.top();
       dst = best_target_[src];
@@ -717,14 +740,14 @@ ReconstructResult Engine::run() {
     for (VertexHandle w : star_.ring) ring_ids.push_back(w->info());
     if (exhaustive_) {
       todo.assign(affected_.begin(), affected_.end());
-      for (int v : todo) update_vertex(v);
+      for (int v : todo) touch(v);
     }
     if (relocation_active()) {
       for (int v : ring_ids) {
         if (relocate(v) && exhaustive_) {
           collect_affected(v);
           todo.assign(affected_.begin(), affected_.end());
-          for (int u : todo) update_vertex(u);
+          for (int u : todo) touch(u);
         }
       }
     }
@@ -746,6 +769,7 @@ ReconstructResult Engine::run() {
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
   stats_.seconds_simplify = seconds_since(t1);
+  if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
 
   auto te = Clock::now();
   out.result = extract(opt_.target_vertices);

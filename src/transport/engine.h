@@ -6,6 +6,7 @@
 #include "transport/indexed_heap.h"
 #include "transport/triangulation.h"
 
+#include <chrono>
 #include <random>
 #include <vector>
 
@@ -68,6 +69,7 @@ private:
   // --- queues (Sec. 3.3, 3.6.2)
   bool pick_random(int& src, int& dst);
   void update_vertex(int v);
+  void touch(int v);
   void collect_affected(int center_or_minus1);
   void switch_to_exhaustive();
   bool is_pin(int v) const { return v < 4; }
@@ -94,7 +96,9 @@ private:
   std::mt19937_64 rng_;
   IndexedHeap heap_;
   std::vector<int> best_target_;
+  std::vector<char> dirty_;
   bool exhaustive_ = false;
+  std::chrono::steady_clock::time_point exhaustive_since_;
   size_t target_ = 0;
 
   // Work area of the last simulation (no allocation once warmed up).
@@ -105,6 +109,8 @@ private:
   std::vector<int> assign_;                   // region edge of each collected sample
   std::vector<int> bucket_;                   // collected samples grouped by region edge
   std::vector<RegionEdge> region_;
+  struct SegmentData { double ax, ay, ex, ey, inv_len2; int edge; };
+  std::vector<SegmentData> segments_;
   std::vector<NewTriangle> triangles_;
   std::vector<EdgeSample> edge_samples_;
   std::vector<Atom1d> atoms_;
