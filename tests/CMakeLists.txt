@@ -19,6 +19,7 @@ otvec_test(reconstruct_test)
 otvec_test(cgal_agreement_test CGAL::CGAL)
 otvec_test(raster_test)
 otvec_test(width_test)
+otvec_test(property_test)
 find_package(tinyxml2 REQUIRED)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 

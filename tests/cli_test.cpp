@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <array>
@@ -10,6 +11,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sys/wait.h>
+
+#include <random>
 
 using namespace otvec::test;
 namespace fs = std::filesystem;
@@ -201,4 +204,73 @@ TEST(Cli, ErrorsHaveCodesAndLeaveNoFile) {
   const Outcome version = run("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_NE(version.out.find("otvec"), std::string::npos);
+}
+
+// Hostile and degenerate inputs, each with a defined outcome.
+TEST(Cli, HostileInputs) {
+  TempDir dir;
+  // A negative target is a usage error; a 1x1 image is one isolated vertex; an empty stdin says so.
+  EXPECT_EQ(run(point_set(dir) + " -n -5 -o " + dir.path("a.svg")).code, 1);
+  write_image(dir, "one.png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(0)));
+  const Outcome one = run(dir.path("one.png") + " -o " + dir.path("one.json") + " --flatten 0 --no-invert");
+  EXPECT_EQ(one.code, 0) << one.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.path("one.json")))["isolated_vertices"].size(), 1u);
+  // With the page estimated from the image itself, a 1x1 image is all page: no ink, said so.
+  const Outcome page = run(dir.path("one.png") + " -o " + dir.path("one.svg"));
+  EXPECT_EQ(page.code, 2);
+  EXPECT_NE(page.out.find("no ink"), std::string::npos) << page.out;
+  const Outcome empty = run("- -o " + dir.path("e.svg") + " < /dev/null");
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(empty.out.find("stdin': no points"), std::string::npos) << empty.out;
+  EXPECT_FALSE(fs::exists(dir.path("e.svg")));
+  // A PNG whose header claims 30000 x 30000 pixels: refused before decoding, with the limit.
+  {
+    std::vector<uint8_t> png;
+    cv::imencode(".png", cv::Mat(8, 8, CV_8UC1, cv::Scalar(0)), png);
+    const uint32_t big = 30000;
+    for (int k = 0; k < 4; ++k) png[16 + k] = png[20 + k] = static_cast<uint8_t>(big >> (24 - 8 * k));
+    std::ofstream(dir.path("bomb.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
+  }
+  const Outcome bomb = run(dir.path("bomb.png") + " -o " + dir.path("b.svg"));
+  EXPECT_EQ(bomb.code, 2);
+  EXPECT_NE(bomb.out.find("30000 x 30000"), std::string::npos) << bomb.out;
+  EXPECT_NE(bomb.out.find("--max-pixels"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path("b.svg")));
+  // A large point file with --max-points: a streamed, seeded subset of that size.
+  {
+    std::ofstream big(dir.path("big.xy"));
+    for (int i = 0; i < 200000; ++i) big << (i % 1000) * 0.01 << ' ' << (i / 1000) * 0.01 << '\n';
+  }
+  const Outcome capped = run(dir.path("big.xy") + " --max-points 500 -n 20 -o " + dir.path("c.svg") + " --stats " + dir.path("c.json"));
+  ASSERT_EQ(capped.code, 0) << capped.out;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir.path("c.json")))["points"].get<size_t>(), 500u);
+  // Writing to a device writes through it and leaves it a device.
+  ASSERT_EQ(run(point_set(dir) + " -n 4 -f txt -o /dev/null").code, 0);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  // Too little memory for the input: a clear refusal instead of being killed.
+  const Outcome mem = run(dir.path("big.xy") + " --max-memory 1 -n 20 -o " + dir.path("m.svg"));
+  EXPECT_EQ(mem.code, 2);
+  EXPECT_NE(mem.out.find("--max-memory"), std::string::npos) << mem.out;
+  EXPECT_FALSE(fs::exists(dir.path("m.svg")));
+}
+
+// Ctrl-C during a long run leaves no output file, partial or temporary.
+TEST(Cli, InterruptLeavesNoFile) {
+  TempDir dir;
+  {
+    std::ofstream big(dir.path("long.xy"));
+    std::mt19937_64 rng(4);
+    std::normal_distribution<double> g(0, 0.3);
+    for (int i = 0; i < 300000; ++i) big << std::cos(i * 1e-4) * 100 + g(rng) << ' ' << std::sin(i * 2e-4) * 100 + g(rng) << '\n';
+  }
+  fs::create_directory(dir.path("out"));
+  const std::string cmd = std::string(OTVEC_BINARY) + " " + dir.path("long.xy") + " -n 10 -q -o " + dir.path("out/r.svg") +
+                          " -o " + dir.path("out/r.png") + " & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo $?";
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[64] = {0};
+  const size_t n = fread(buf, 1, sizeof buf - 1, p);
+  pclose(p);
+  buf[n] = 0;
+  EXPECT_EQ(std::atoi(buf), 130) << "the run was not interrupted (did it finish in 1.5 s?)";
+  EXPECT_TRUE(fs::is_empty(dir.path("out")));
 }

@@ -39,13 +39,17 @@ namespace {
 
 enum Exit { kOk = 0, kUsage = 1, kBadInput = 2, kOutput = 3 };
 
+// Peak memory of the engine per input point, measured by otvec-bench (457 MB at 10^6 points),
+// rounded up.
+constexpr double kEngineBytesPerPoint = 500;
+
 struct Settings {
   std::vector<std::string> inputs;
   std::vector<std::string> outputs;
   std::vector<std::string> formats;
   std::string out_dir;
   // engine
-  size_t vertices = 0;
+  long long vertices = 0;
   double tolerance = -1;
   double tangential_tolerance = -1;
   std::vector<size_t> levels;
@@ -70,6 +74,7 @@ struct Settings {
   std::string crop;
   double scale = 1;
   uint64_t max_pixels = 400'000'000;
+  double max_memory_mb = 0;
   // exporter
   std::string stroke_width = "auto";
   std::string color = "#000000";
@@ -191,9 +196,9 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   double threshold_used = 0;
   try {
     if (job.input == "-") {
-      input = otvec::read_point_set(std::cin, "stdin");
+      input = otvec::read_point_set(std::cin, "stdin", s.max_points, s.seed);
     } else if (is_point_set_name(job.input)) {
-      input = otvec::read_point_set_file(job.input);
+      input = otvec::read_point_set_file(job.input, s.max_points, s.seed);
     } else {
       progress.stage("reading image");
       otvec::RasterPoints rp = otvec::read_image_points(job.input, raster_options(s));
@@ -201,22 +206,26 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       threshold_used = rp.threshold;
       image = true;
     }
-    if (!image && s.max_points > 0 && input.points.size() > s.max_points) {
-      // A seeded subset, as the raster front end does.
-      std::mt19937_64 rng(s.seed);
-      std::shuffle(input.points.begin(), input.points.end(), rng);
-      input.points.resize(s.max_points);
-    }
   } catch (const otvec::IoError& e) {
     throw Failure{kBadInput, e.what()};
   } catch (const otvec::InvalidInput& e) {
     throw Failure{kBadInput, e.what()};
   }
   const auto t1 = Clock::now();
+  // The engine needs about kEngineBytesPerPoint per point (measured by otvec-bench at 10^6
+  // points); refuse clearly rather than be killed.
+  const double limit_mb = s.max_memory_mb > 0 ? s.max_memory_mb
+                                              : 0.8 * sysconf(_SC_PHYS_PAGES) * (sysconf(_SC_PAGESIZE) / 1048576.0);
+  const double need_mb = input.points.size() * kEngineBytesPerPoint / 1048576.0;
+  if (need_mb > limit_mb)
+    throw Failure{kBadInput, progress.name + ": " + std::to_string(input.points.size()) + " points need about " +
+                                 std::to_string(static_cast<long>(need_mb)) + " MB, over the limit of " +
+                                 std::to_string(static_cast<long>(limit_mb)) +
+                                 " MB; use --max-points, --scale or a higher --max-memory"};
 
   // 2. Engine options, with the defaults of a tool that "just works".
   otvec::ReconstructOptions eo;
-  eo.target_vertices = s.vertices;
+  eo.target_vertices = static_cast<size_t>(s.vertices);
   eo.levels = s.levels;
   eo.relocation_steps = s.relocation;
   eo.sample_size = s.sample;
@@ -392,6 +401,8 @@ int main(int argc, char** argv) {
   app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image")->group(fe);
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
   app.add_option("--max-pixels", s.max_pixels, "refuse images with more pixels (decompression bombs)")->capture_default_str()->group(fe);
+  app.add_option("--max-memory", s.max_memory_mb, "refuse inputs the engine would need more MB for "
+                                                  "(about 500 bytes a point; default: 80% of the memory)")->group(fe);
 
   auto* ex = "Exporter";
   app.add_option("--stroke-width", s.stroke_width, "line width in input units, or auto (each line as wide as its ink)")
@@ -430,6 +441,7 @@ int main(int argc, char** argv) {
       if (!fmt) throw Failure{kUsage, "-f '" + f + "': unknown format (svg pdf ps eps png txt json dxf)"};
       forced.push_back(*fmt);
     }
+    if (s.vertices < 0) throw Failure{kUsage, "-n/--vertices must be >= 0 (0: stop by --tolerance)"};
     if (s.inputs.size() > 1 && !s.outputs.empty())
       throw Failure{kUsage, "several inputs: use -O DIR (and -f FORMAT) instead of -o"};
     if (s.vertices == 0 && !s.levels.empty())

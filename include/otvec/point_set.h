@@ -2,6 +2,8 @@
 //! \file point_set.h
 //! Mass-weighted 2D point sets and their plain-text form.
 
+#include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -33,11 +35,13 @@ struct PointSet {
 //! \param name the file name used in error messages
 //! \throw InvalidInput naming the file and line for a non-number, a missing coordinate,
 //!        NaN or infinity, a mass <= 0, or an empty set
-PointSet read_point_set(std::istream& in, const std::string& name);
+//! \param max_points when > 0, keep a seeded uniform random subset of at most this many points,
+//!        streaming (memory bounded by max_points, whatever the file's size)
+PointSet read_point_set(std::istream& in, const std::string& name, size_t max_points = 0, uint64_t seed = 1);
 
 //! \brief Reads a text point set from a file (see the stream overload).
 //! \throw IoError when the file cannot be opened; InvalidInput as the stream overload
-PointSet read_point_set_file(const std::string& path);
+PointSet read_point_set_file(const std::string& path, size_t max_points = 0, uint64_t seed = 1);
 
 //! Writes a point set in the format read_point_set accepts (`x y mass` a line).
 void write_point_set(std::ostream& out, const PointSet& set);

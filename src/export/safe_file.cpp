@@ -42,6 +42,17 @@ void write_atomically(const std::string& path, const std::function<void(const st
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw IoError("cannot write '" + path + "': it is a folder");
+  // A device or a pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
+  // over it would replace it.
+  const fs::file_status st = fs::status(path, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+    try {
+      write(path);
+    } catch (const std::exception& e) {
+      throw IoError("cannot write '" + path + "': " + e.what());
+    }
+    return;
+  }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw IoError("cannot write '" + path + "': no folder '" + dir.string() + "'");

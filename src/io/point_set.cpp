@@ -5,6 +5,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <random>
 #include <fstream>
 #include <iomanip>
 #include <istream>
@@ -57,10 +59,11 @@ double parse_number(std::string_view f, const std::string& name, size_t line_no,
 
 } // namespace
 
-PointSet read_point_set(std::istream& in, const std::string& name) {
+PointSet read_point_set(std::istream& in, const std::string& name, size_t max_points, uint64_t seed) {
   PointSet set;
   std::string line;
-  size_t line_no = 0;
+  size_t line_no = 0, seen = 0;
+  std::mt19937_64 rng(seed);
   while (std::getline(in, line)) {
     ++line_no;
     std::string_view view(line);
@@ -77,17 +80,26 @@ PointSet read_point_set(std::istream& in, const std::string& name) {
       p.mass = parse_number(fields[2], name, line_no, "mass");
       if (!(p.mass > 0)) fail(name, line_no, "mass " + std::string(fields[2]) + " is not positive");
     }
-    set.points.push_back(p);
+    // Reservoir sampling (algorithm R) when the set is capped: a uniform subset, streamed.
+    ++seen;
+    if (max_points == 0 || set.points.size() < max_points) {
+      set.points.push_back(p);
+    } else {
+      const size_t j = std::uniform_int_distribution<size_t>(0, seen - 1)(rng);
+      if (j < max_points) set.points[j] = p;
+    }
   }
   if (in.bad()) throw IoError("cannot read '" + name + "': read error");
   if (set.points.empty()) throw InvalidInput("cannot read '" + name + "': no points in it");
   return set;
 }
 
-PointSet read_point_set_file(const std::string& path) {
+PointSet read_point_set_file(const std::string& path, size_t max_points, uint64_t seed) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read '" + path + "': it is a folder");
   std::ifstream in(path);
   if (!in) throw IoError("cannot open '" + path + "': no such file or not readable");
-  return read_point_set(in, path);
+  return read_point_set(in, path, max_points, seed);
 }
 
 void write_point_set(std::ostream& out, const PointSet& set) {

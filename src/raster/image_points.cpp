@@ -126,7 +126,8 @@ double otsu(const std::array<double, kBins>& hist) {
 cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
   const double f = std::max(1.0, radius / 6.0);
   cv::Mat small;
-  cv::resize(lum, small, cv::Size(), 1.0 / f, 1.0 / f, cv::INTER_AREA);
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(lum.cols / f))), std::max(1, static_cast<int>(std::lround(lum.rows / f))));
+  cv::resize(lum, small, size, 0, 0, cv::INTER_AREA);
   const int k = std::max(3, 2 * static_cast<int>(std::ceil(radius / f)) + 1);
   cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
   cv::Mat bg;
