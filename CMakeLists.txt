@@ -14,10 +14,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(OTVEC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OTVEC_BUILD_TOOLS "Build the otvec command line and benchmark" ON)
 option(OTVEC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OTVEC_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
-if(OTVEC_SANITIZE)
+if(OTVEC_SANITIZE OR OTVEC_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(OTVEC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -72,6 +76,10 @@ endif()
 if(OTVEC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(OTVEC_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Install rules and an exported package so that find_package(otvec) works.

@@ -9,6 +9,7 @@ packages=(
   libopencv-dev libeigen3-dev libcairo2-dev
   libgtest-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
   libtinyxml2-dev librsvg2-dev poppler-utils potrace
+  clang-14 libclang-rt-14-dev
   python3 python3-numpy python3-scipy
 )
 

@@ -263,3 +263,17 @@ TEST(Raster, DrawnPolygonGivesItsCorners) {
     EXPECT_LT(best, 1.5) << c.x << "," << c.y;
   }
 }
+
+// Regression (found by fuzzing): a large solid blob made the ridge pruning quadratic in its width.
+TEST(Raster, LargeBlobIsLinear) {
+  TempDir dir;
+  cv::Mat img(700, 700, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 20}, {679, 679}, cv::Scalar(0), cv::FILLED);
+  RasterOptions o;
+  o.stroke_widths = o.contract = true;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.polarity = Polarity::DarkInk;  // the blob is most of the page
+  const RasterPoints rp = read_image_points(write_image(dir, "blob.png", img), o);
+  EXPECT_EQ(rp.points.points.size(), 660u * 660u);
+  for (size_t i = 0; i < rp.points.points.size(); i += 997) EXPECT_GT(rp.points.points[i].width, 600);
+}

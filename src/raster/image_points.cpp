@@ -182,10 +182,12 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
       if (not_ridge.at<uint8_t>(y, x)) continue;
       const float d = D(y, x);
       const int r = static_cast<int>(std::ceil(d)) + 1;
+      // At most 17 x 17 samples of the window, so that a large blob stays linear in its area.
+      const int step = std::max(1, r / 8);
       float top = d;
-      for (int yy = std::max(0, y - r); yy <= std::min(rows - 1, y + r); ++yy) {
+      for (int yy = std::max(0, y - r); yy <= std::min(rows - 1, y + r); yy += step) {
         const float* row = dist.ptr<float>(yy);
-        for (int xx = std::max(0, x - r); xx <= std::min(cols - 1, x + r); ++xx) top = std::max(top, row[xx]);
+        for (int xx = std::max(0, x - r); xx <= std::min(cols - 1, x + r); xx += step) top = std::max(top, row[xx]);
       }
       if (d < kBranchRatio * top && top - d > 1.5f) not_ridge.at<uint8_t>(y, x) = 255;
     }
