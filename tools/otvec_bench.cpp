@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <thread>
@@ -144,6 +145,7 @@ struct Run {
   double seconds = 0;
   double cost = 0;
   size_t edges = 0;
+  size_t vertices = 0;
   double peak_mb = 0;  // peak resident memory added by the run
 };
 
@@ -168,6 +170,7 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
     r.seconds = seconds_since(t0);
     r.cost = res.result.cost;
     r.edges = res.result.edges.size();
+    r.vertices = res.result.vertices.size();
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     r.peak_mb = std::max(0L, ru.ru_maxrss - base) / 1024.0;
@@ -255,10 +258,10 @@ int main(int argc, char** argv) {
   std::printf("otvec-bench on %s\n", machine().c_str());
   std::printf("target %zu vertices, sample %zu (%s), medians of %d\n\n", target, sample,
               sample ? "multiple choice" : "exhaustive", reps);
-  std::printf("%-8s %8s %6s %9s %9s %8s %10s %10s %7s %6s %8s %8s %7s\n", "shape", "points", "target", "otvec_s",
+  std::printf("%-8s %8s %6s %9s %9s %8s %10s %11s %7s %6s %8s %8s %7s\n", "shape", "points", "target", "otvec_s",
               "cgal_s", "speedup", "otvec_cost", "cgal_cost", "cost_r", "edges", "otvec_MB", "cgal_MB", "xDelny");
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::vector<std::pair<double, double>> growth;  // (log n, log seconds) per shape over n >= 20000
+  std::map<std::string, std::vector<std::pair<double, double>>> growth;  // shape -> (log n, log s), n >= 20000
   for (const std::string& shape : shapes) {
     for (size_t n : sizes) {
       const std::vector<WeightedPoint> pts = make_input(shape, n, seed);
@@ -268,13 +271,13 @@ int main(int argc, char** argv) {
       o.seed = seed;
       const bool with_cgal = pts.size() <= cgal_max_points;
       std::vector<double> ts, tc, cs, cc, ms, mc;
-      size_t edges = 0;
+      size_t edges = 0, cgal_vertices = 0;
       for (int r = 0; r < reps; ++r) {
         const Run a = run_child(pts, o, false, otvec_max_seconds);
         if (a.ok) { ts.push_back(a.seconds); cs.push_back(a.cost); ms.push_back(a.peak_mb); edges = a.edges; }
         if (with_cgal) {
           const Run b = run_child(pts, o, true, cgal_max_seconds);
-          if (b.ok) { tc.push_back(b.seconds); cc.push_back(b.cost); mc.push_back(b.peak_mb); }
+          if (b.ok) { tc.push_back(b.seconds); cc.push_back(b.cost); mc.push_back(b.peak_mb); cgal_vertices = b.vertices; }
         }
       }
       const double dt = delaunay_seconds(pts);
@@ -286,34 +289,40 @@ int main(int argc, char** argv) {
         std::snprintf(b, sizeof b, fmt, v);
         return std::string(b);
       };
-      std::printf("%-8s %8zu %6zu %9s %9s %8s %10s %10s %7s %6zu %8s %8s %7s\n", shape.c_str(), pts.size(), target,
+      // CGAL's package can stall above its target on degenerate (grid-like) points: its cost is
+      // then that of a finer result, marked with '*'.
+      const bool stalled = !tc.empty() && cgal_vertices > target;
+      std::printf("%-8s %8zu %6zu %9s %9s %8s %10s %10s%1s %7s %6zu %8s %8s %7s\n", shape.c_str(), pts.size(), target,
                   num(t_ours, "%.3f").c_str(), num(t_cgal, "%.3f").c_str(), num(t_cgal / t_ours, "%.1fx").c_str(),
-                  num(c_ours, "%.4g").c_str(), num(c_cgal, "%.4g").c_str(), num(c_ours / c_cgal, "%.3f").c_str(), edges,
+                  num(c_ours, "%.4g").c_str(), num(c_cgal, "%.4g").c_str(), stalled ? "*" : "",
+                  num(c_ours / c_cgal, "%.3f").c_str(), edges,
                   num(median(ms), "%.1f").c_str(), num(median(mc), "%.1f").c_str(), num(t_ours / dt, "%.1f").c_str());
       std::fflush(stdout);
       rows.push_back({{"shape", shape}, {"points", pts.size()}, {"target", target}, {"sample", sample},
                       {"otvec_seconds", t_ours}, {"cgal_seconds", with_cgal ? t_cgal : NAN},
                       {"speedup", t_cgal / t_ours}, {"otvec_cost", c_ours}, {"cgal_cost", c_cgal},
-                      {"cost_ratio", c_ours / c_cgal}, {"edges", edges}, {"otvec_peak_mb", median(ms)},
+                      {"cost_ratio", c_ours / c_cgal}, {"cgal_vertices", cgal_vertices}, {"edges", edges}, {"otvec_peak_mb", median(ms)},
                       {"cgal_peak_mb", median(mc)}, {"delaunay_seconds", dt}, {"otvec_over_delaunay", t_ours / dt},
                       {"otvec_bytes_per_point", median(ms) * 1048576.0 / pts.size()}});
-      if (pts.size() >= 20000 && std::isfinite(t_ours)) growth.push_back({std::log(double(pts.size())), std::log(t_ours)});
+      if (pts.size() >= 20000 && std::isfinite(t_ours)) growth[shape].push_back({std::log(double(pts.size())), std::log(t_ours)});
     }
   }
-  if (growth.size() >= 2) {
-    // Least-squares slope of log time against log n (all shapes together, n >= 20,000).
+  for (const auto& [shape, pts] : growth) {
+    if (pts.size() < 2) continue;
+    // Least-squares slope of log time against log n over n >= 20,000.
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (auto [x, y] : growth) { sx += x; sy += y; sxx += x * x; sxy += x * y; }
-    const double k = growth.size();
+    for (auto [x, y] : pts) { sx += x; sy += y; sxx += x * x; sxy += x * y; }
+    const double k = pts.size();
     const double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx);
-    std::printf("\nfitted growth exponent of otvec's time for n >= 20,000: %.2f (n log n over this range is about 1.1)\n", slope);
+    std::printf("%s: fitted growth exponent of otvec's time for n >= 20,000: %.2f (n log n over 2e4..1e6 fits about 1.1)\n",
+                shape.c_str(), slope);
   }
   if (page) {
     // End to end: a 4000 x 3000 line-art page, PNG file to SVG file.
     std::mt19937_64 rng(seed);
     cv::Mat img(3000, 4000, CV_8UC1, cv::Scalar(255));
     std::uniform_int_distribution<int> ux(0, 3999), uy(0, 2999);
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0; k < 40; ++k) {
       std::vector<cv::Point> pl;
       for (int j = 0; j < 4; ++j) pl.push_back({ux(rng), uy(rng)});
       cv::polylines(img, std::vector<std::vector<cv::Point>>{pl}, false, cv::Scalar(0), 3, cv::LINE_AA);

@@ -57,6 +57,7 @@ struct Settings {
   size_t sample = 10;
   size_t init_points = 0;
   double relevance = -1;
+  double component_relevance = -1;
   uint64_t seed = 1;
   std::string engine = "otvec";
   std::string width_model = "auto";
@@ -251,6 +252,9 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     eo.max_width = s.max_width;
   }
   eo.relevance = s.relevance >= 0 ? s.relevance : 0;
+  // Specks chain into short, weak edges: drop groups of edges with no relevant edge (measured
+  // on the samples: 200 keeps every line of the clean pages and most of ho_antenna's specks go).
+  eo.component_relevance = s.component_relevance >= 0 ? s.component_relevance : (image ? 200 : 0);
   if (show_bar) eo.progress = [&](size_t done, size_t todo) { progress.bar(done, todo); };
   progress.start = Clock::now();
   progress.stage(std::to_string(input.points.size()) + " points, reconstructing with " + s.engine);
@@ -378,6 +382,8 @@ int main(int argc, char** argv) {
   app.add_option("--sample", s.sample, "multiple-choice sample size (0: exhaustive queue)")->capture_default_str()->group(eng);
   app.add_option("--init-points", s.init_points, "build the first triangulation from N random points (all points keep their mass)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
+  app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "
+                                                                 "reaches relevance R (specks chained by short edges; default 200 for images, 0 for point sets)")->group(eng);
   app.add_option("--seed", s.seed, "seed of every random choice")->capture_default_str()->group(eng);
   app.add_option("--engine", s.engine, "otvec, or cgal for CGAL's Optimal_transportation_reconstruction_2")
       ->check(CLI::IsMember({"otvec", "cgal"}))->capture_default_str()->group(eng);

@@ -33,6 +33,7 @@ struct ReconstructOptions {
   size_t final_relocation_rounds = 5; //!< rounds of relocation of every vertex once simplification ends
   size_t init_points = 0;          //!< build T0 from a random subset of this many points (Sec. 3.6.1); 0: all
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
+  double component_relevance = 0;  //!< drop connected groups of edges none of which reaches this relevance; 0: keep
   WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band
   double max_width = 0;            //!< WidthModel::Free: the largest width of an edge's measure
   double width_slack = 0.25;       //!< WidthModel::Prior: an edge's width stays in [(1 - s) w, (1 + s) w]

@@ -836,6 +836,7 @@ Reconstruction Engine::extract(size_t target) const {
       res.vertex_mass[index[da <= db ? rec.a : rec.b]] += q.m;
     }
   }
+  if (opt_.component_relevance > 0) drop_weak_components(res, degree);
   for (size_t v = 0; v < res.vertices.size(); ++v)
     if (res.vertex_mass[v] > 0 && degree[v] == 0) res.isolated.push_back({res.vertices[v], res.vertex_mass[v]});
   res.normal_cost = std::sqrt(normal);
@@ -852,6 +853,32 @@ Reconstruction Engine::extract(size_t target) const {
     }
   }
   return res;
+}
+
+// Outliers chained by short edges (specks): a connected component of kept edges none of whose
+// edges reaches the relevance threshold carries no line; its edges move to the filtered ones.
+void Engine::drop_weak_components(Reconstruction& res, std::vector<int>& degree) const {
+  const int nv = static_cast<int>(res.vertices.size());
+  std::vector<int> parent(nv);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const ResultEdge& e : res.edges) parent[find(e.a)] = find(e.b);
+  std::vector<double> best(nv, 0);
+  for (const ResultEdge& e : res.edges) best[find(e.a)] = std::max(best[find(e.a)], e.relevance);
+  std::vector<ResultEdge> kept;
+  for (const ResultEdge& e : res.edges) {
+    if (best[find(e.a)] >= opt_.component_relevance) {
+      kept.push_back(e);
+    } else {
+      res.filtered_edges.push_back(e);
+      degree[e.a]--;
+      degree[e.b]--;
+    }
+  }
+  res.edges.swap(kept);
 }
 
 void Engine::check_validity() const {

@@ -78,6 +78,7 @@ private:
 
   // --- results (Sec. 3.5)
   Reconstruction extract(size_t target) const;
+  void drop_weak_components(Reconstruction& res, std::vector<int>& degree) const;
   void check_validity() const;
 
   ReconstructOptions opt_;
