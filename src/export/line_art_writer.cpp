@@ -225,6 +225,22 @@ void check(cairo_status_t s, const char* what) {
   if (s != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string(what) + ": " + cairo_status_to_string(s));
 }
 
+// Draws the page onto a cairo surface; on an exception the surface is destroyed and it rethrows.
+cairo_status_t paint(cairo_surface_t* s, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque) {
+  cairo_t* cr = cairo_create(s);
+  try {
+    CairoPainter painter(cr, opt.round_caps);
+    draw(painter, v, in, opt, opaque);
+  } catch (...) {
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    throw;
+  }
+  const cairo_status_t st = cairo_status(cr);
+  cairo_destroy(cr);
+  return st;
+}
+
 void write_vector(const std::string& file, Format f, const ExportInput& in, const ExportOptions& opt) {
   const View v = make_view(in, opt);
   cairo_surface_t* s = nullptr;
@@ -238,17 +254,7 @@ void write_vector(const std::string& file, Format f, const ExportInput& in, cons
     default: throw std::logic_error("not a vector format");
   }
   check(cairo_surface_status(s), "cannot create the page");
-  cairo_t* cr = cairo_create(s);
-  try {
-    CairoPainter painter(cr, opt.round_caps);
-    draw(painter, v, in, opt, false);
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
-    throw;
-  }
-  cairo_status_t st = cairo_status(cr);
-  cairo_destroy(cr);
+  cairo_status_t st = paint(s, v, in, opt, false);
   cairo_surface_finish(s);
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(s);
   cairo_surface_destroy(s);
@@ -260,17 +266,8 @@ void write_png(const std::string& file, const ExportInput& in, const ExportOptio
   const int w = std::max(1, static_cast<int>(std::ceil(v.w_pt()))), h = std::max(1, static_cast<int>(std::ceil(v.h_pt())));
   cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
   check(cairo_surface_status(s), "cannot create the image");
-  cairo_t* cr = cairo_create(s);
-  try {
-    CairoPainter painter(cr, opt.round_caps);
-    draw(painter, v, in, opt, true);
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
-    throw;
-  }
-  cairo_destroy(cr);
-  const cairo_status_t st = cairo_surface_write_to_png(s, file.c_str());
+  cairo_status_t st = paint(s, v, in, opt, true);
+  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png(s, file.c_str());
   cairo_surface_destroy(s);
   check(st, "cannot write the PNG");
 }
