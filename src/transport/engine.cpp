@@ -276,12 +276,7 @@ void Engine::refresh_record(int r) {
   collected_.clear();
   for (int s = rec.head; s >= 0; s = samples_[s].next) collected_.push_back(s);
   const EdgePlan plan = plan_edge(rec.a, rec.b, collected_.data(), static_cast<int>(collected_.size()));
-  rec.mass = plan.edge.mass;
-  rec.normal = plan.edge.normal;
-  rec.tangential = plan.edge.tangential;
-  rec.width = plan.edge.width;
-  rec.ink_width = plan.edge.ink_width;
-  rec.endpoint = plan.endpoint_cost;
+  rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
 }
 
@@ -358,12 +353,7 @@ void Engine::commit_region() {
     rec.head = -1;
     rec.count = 0;
     for (int k = 0; k < e.count; ++k) assign_to_record(bucket_[e.first + k], e.record);
-    rec.mass = e.plan.edge.mass;
-    rec.normal = e.plan.edge.normal;
-    rec.tangential = e.plan.edge.tangential;
-    rec.width = e.plan.edge.width;
-    rec.ink_width = e.plan.edge.ink_width;
-    rec.endpoint = e.plan.endpoint_cost;
+    rec.squared_cost = e.plan.cost();
     rec.solid = e.plan.solid;
   }
 }
@@ -791,7 +781,7 @@ ReconstructResult Engine::run() {
 
 // --- Results (Sec. 3.5) ------------------------------------------------------------------------
 
-Reconstruction Engine::extract(size_t target) const {
+Reconstruction Engine::extract(size_t target) {
   Reconstruction res;
   res.target = target;
   res.total_mass = total_mass_;
@@ -806,17 +796,20 @@ Reconstruction Engine::extract(size_t target) const {
   for (const EdgeRecord& rec : records_) {
     if (!rec.used) continue;
     if (rec.solid) {
-      normal += rec.normal;
-      tangential += rec.tangential;
+      collected_.clear();
+      for (int s = rec.head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+      const EdgeCost c = plan_edge(rec.a, rec.b, collected_.data(), static_cast<int>(collected_.size())).edge;
+      normal += c.normal;
+      tangential += c.tangential;
       ResultEdge e;
       e.a = index[rec.a];
       e.b = index[rec.b];
-      e.mass = rec.mass;
-      e.normal = rec.normal;
-      e.tangential = rec.tangential;
-      e.width = rec.width > 0 ? rec.width : rec.ink_width;
+      e.mass = c.mass;
+      e.normal = c.normal;
+      e.tangential = c.tangential;
+      e.width = c.width > 0 ? c.width : c.ink_width;
       const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pos(rec.a), pos(rec.b))));
-      e.relevance = relevance(EdgeCost{rec.mass, rec.normal, rec.tangential, rec.width}, len);
+      e.relevance = relevance(c, len);
       if (e.relevance < opt_.relevance) {
         res.filtered_edges.push_back(e);
       } else {
@@ -826,7 +819,7 @@ Reconstruction Engine::extract(size_t target) const {
       }
       continue;
     }
-    normal += rec.endpoint;
+    normal += rec.squared_cost;
     if (rec.head < 0) continue;
     const Point pa = pos(rec.a), pb = pos(rec.b);
     for (int s = rec.head; s >= 0; s = samples_[s].next) {

@@ -20,14 +20,16 @@ struct Sample {
 };
 
 // What an edge of the triangulation carries: its points and the plan of Sec. 2.4 for them.
+// (Kept small: there are about three per input point. The parts of a solid edge's cost are
+// computed again when the result is extracted.)
 struct EdgeRecord {
   int head = -1;   // first sample on this edge, -1 when none
   int count = 0;
   int a = -1, b = -1;  // vertex ids
-  double mass = 0, normal = 0, tangential = 0, endpoint = 0, width = 0, ink_width = 0;
+  double squared_cost = 0;  // of the chosen plan
   bool solid = false;
   bool used = false;
-  double cost() const { return solid ? normal + tangential : endpoint; }
+  double cost() const { return squared_cost; }
 };
 
 // An edge of a region being re-triangulated, and the samples the simulation gives it.
@@ -77,7 +79,7 @@ private:
   bool relocation_active() const;
 
   // --- results (Sec. 3.5)
-  Reconstruction extract(size_t target) const;
+  Reconstruction extract(size_t target);
   void drop_weak_components(Reconstruction& res, std::vector<int>& degree) const;
   void check_validity() const;
 
