@@ -39,9 +39,9 @@ namespace {
 
 enum Exit { kOk = 0, kUsage = 1, kBadInput = 2, kOutput = 3 };
 
-// Peak memory of the engine per input point, measured by otvec-bench (457 MB at 10^6 points),
+// Peak memory of the engine per input point, measured by otvec-bench (339 MB at 10^6 points),
 // rounded up.
-constexpr double kEngineBytesPerPoint = 500;
+constexpr double kEngineBytesPerPoint = 400;
 
 struct Settings {
   std::vector<std::string> inputs;
@@ -408,7 +408,7 @@ int main(int argc, char** argv) {
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
   app.add_option("--max-pixels", s.max_pixels, "refuse images with more pixels (decompression bombs)")->capture_default_str()->group(fe);
   app.add_option("--max-memory", s.max_memory_mb, "refuse inputs the engine would need more MB for "
-                                                  "(about 500 bytes a point; default: 80% of the memory)")->group(fe);
+                                                  "(about 400 bytes a point; default: 80% of the memory)")->group(fe);
 
   auto* ex = "Exporter";
   app.add_option("--stroke-width", s.stroke_width, "line width in input units, or auto (each line as wide as its ink)")
