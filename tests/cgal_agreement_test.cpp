@@ -43,23 +43,34 @@ std::vector<Shape> shapes() {
 } // namespace
 
 // Our total transport cost is no worse than CGAL's (a few percent of slack for random choices),
-// with the multiple-choice queue and with the exhaustive one.
+// with the multiple-choice queue and with the exhaustive one. Multiple choice is random on both
+// sides (and CGAL's results also depend on memory addresses), so each engine's cost there is
+// the median over three seeds.
 TEST(CgalAgreement, CostNoWorseThanCgal) {
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   for (size_t sample : {size_t(10), size_t(0)}) {
     std::vector<double> ratios;
+    const std::vector<uint64_t> seeds = sample ? std::vector<uint64_t>{3, 4, 5} : std::vector<uint64_t>{3};
     for (const Shape& s : shapes()) {
-      ReconstructOptions o;
-      o.target_vertices = s.target;
-      o.sample_size = sample;
-      o.seed = 3;
-      const ReconstructResult ours = reconstruct(s.points, o);
-      const ReconstructResult theirs = reconstruct_with_cgal(s.points, o);
-      EXPECT_EQ(ours.result.vertices.size(), theirs.result.vertices.size()) << s.name;
-      const double ratio = ours.result.cost / theirs.result.cost;
+      std::vector<double> ours, theirs;
+      for (uint64_t seed : seeds) {
+        ReconstructOptions o;
+        o.target_vertices = s.target;
+        o.sample_size = sample;
+        o.seed = seed;
+        const ReconstructResult a = reconstruct(s.points, o);
+        const ReconstructResult b = reconstruct_with_cgal(s.points, o);
+        EXPECT_EQ(a.result.vertices.size(), b.result.vertices.size()) << s.name;
+        ours.push_back(a.result.cost);
+        theirs.push_back(b.result.cost);
+      }
+      const double ratio = median(ours) / median(theirs);
       ratios.push_back(ratio);
-      std::printf("[ cost ] %-22s sample %2zu: otvec %.4f  cgal %.4f  ratio %.3f  edges %zu / %zu\n", s.name.c_str(),
-                  sample, ours.result.cost, theirs.result.cost, ratio, ours.result.edges.size(),
-                  theirs.result.edges.size());
+      std::printf("[ cost ] %-22s sample %2zu: otvec %.4f  cgal %.4f  ratio %.3f  (medians of %zu seeds)\n",
+                  s.name.c_str(), sample, median(ours), median(theirs), ratio, seeds.size());
       EXPECT_LE(ratio, 1.15) << s.name;  // CGAL itself varies by about 10% from run to run
     }
     std::sort(ratios.begin(), ratios.end());

@@ -25,8 +25,7 @@ std::string format_extension(Format f);
 //! The drawing's page: which part of the input plane it shows.
 struct Page {
   double x0 = 0, y0 = 0;          //!< input coordinates of the page's top-left corner
-  double width = 0, height = 0;   //!< size in input units
-  bool y_up = false;              //!< draw with y pointing up (otvec draws every input y down, as images and SVG are)
+  double width = 0, height = 0;   //!< size in input units (y points down, as in images and SVG)
 };
 
 //! \brief The page for an input: the image's frame when it has one, else the bounding box of the

@@ -39,7 +39,7 @@ struct View {
   double h_pt() const { return page.height * scale; }
   void to_page(double x, double y, double& px, double& py) const {
     px = (x - page.x0) * scale;
-    py = (page.y_up ? page.y0 + page.height - y : y - page.y0) * scale;
+    py = (y - page.y0) * scale;
   }
 };
 
