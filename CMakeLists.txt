@@ -31,6 +31,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
+find_package(tinyxml2 REQUIRED)
 
 set(OTVEC_WARNINGS -Wall -Wextra)
 
@@ -47,6 +49,9 @@ add_library(otvec
   src/export/safe_file.cpp
   src/export/line_art_writer.cpp
   src/export/data_writers.cpp
+  src/compare/svg_read.cpp
+  src/compare/ink_compare.cpp
+  src/compare/drawing_cost.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 set_target_properties(otvec PROPERTIES EXPORT_NAME otvec)
@@ -55,16 +60,18 @@ target_include_directories(otvec PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
-target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO PkgConfig::RSVG
+                      tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
-  add_executable(otvec_cli tools/otvec_main.cpp)
+  add_executable(otvec_cli tools/otvec_main.cpp tools/compare_command.cpp)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_include_directories(otvec_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   add_executable(otvec_bench tools/otvec_bench.cpp)
   set_target_properties(otvec_bench PROPERTIES OUTPUT_NAME otvec-bench)

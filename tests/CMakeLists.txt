@@ -20,8 +20,9 @@ otvec_test(cgal_agreement_test CGAL::CGAL)
 otvec_test(raster_test)
 otvec_test(width_test)
 otvec_test(property_test)
-find_package(tinyxml2 REQUIRED)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+
+otvec_test(compare_test)
 
 otvec_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")

@@ -274,3 +274,60 @@ TEST(Cli, InterruptLeavesNoFile) {
   EXPECT_EQ(std::atoi(buf), 130) << "the run was not interrupted (did it finish in 1.5 s?)";
   EXPECT_TRUE(fs::is_empty(dir.path("out")));
 }
+
+// `otvec compare`: a row per result, potrace run when installed and skipped with a note when not.
+TEST(Cli, CompareRunsTheToolsAndWritesItsFigures) {
+  TempDir dir;
+  const std::string img = drawing(dir);
+  const Outcome r = run("compare " + img + " --run otvec --run potrace --json " + dir.path("c.json") + " --overlay " +
+                        dir.path("ov.png") + " --keep " + dir.path("runs"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(std::ifstream(dir.path("c.json")));
+  const bool have_potrace = std::system("command -v potrace > /dev/null 2>&1") == 0;
+  ASSERT_EQ(j["results"].size(), have_potrace ? 2u : 1u) << r.out;
+  EXPECT_EQ(j["results"][0]["name"], "otvec");
+  EXPECT_GT(j["results"][0]["f"].get<double>(), 0.95) << r.out;
+  EXPECT_GT(j["results"][0]["seconds"].get<double>(), 0);
+  EXPECT_GT(j["results"][0]["transport_cost"].get<double>(), 0);
+  EXPECT_TRUE(fs::exists(dir.path("runs/drawing.otvec.svg")));
+  if (have_potrace) {
+    EXPECT_EQ(j["results"][1]["name"], "potrace");
+    EXPECT_GT(j["results"][1]["f"].get<double>(), 0.95) << r.out;
+    EXPECT_GT(j["results"][1]["controls"].get<size_t>(), 0u);  // potrace draws curves
+  }
+  const cv::Mat ov = cv::imread(dir.path("ov.png"));
+  EXPECT_EQ(ov.cols, 160);
+  EXPECT_EQ(ov.rows, 120);
+  EXPECT_NE(r.out.find("F@2px"), std::string::npos) << r.out;
+
+  // Without potrace on the PATH: a note, and the other rows.
+  const std::string svg = dir.path("runs/drawing.otvec.svg");
+  const Outcome skip = run("compare " + img + " " + svg + " --run potrace --time drawing.otvec=1.5 --json -");
+  // (PATH is cleared for the compare process only.)
+  const Outcome no_path = [&] {
+    const std::string cmd = "PATH=/nonexistent " + std::string(OTVEC_BINARY) + " compare " + img + " " + svg + " --run potrace 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    const int status = pclose(p);
+    return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  }();
+  EXPECT_EQ(no_path.code, 0) << no_path.out;
+  EXPECT_NE(no_path.out.find("potrace is not installed; skipped"), std::string::npos) << no_path.out;
+  EXPECT_NE(no_path.out.find("drawing.otvec.svg"), std::string::npos) << no_path.out;
+  ASSERT_EQ(skip.code, 0) << skip.out;
+  EXPECT_NE(skip.out.find("\"seconds\": 1.5"), std::string::npos) << skip.out;
+
+  // Bad input and usage.
+  EXPECT_EQ(run("compare " + dir.path("missing.png") + " --run otvec").code, 2);
+  std::ofstream(dir.path("bad.svg")) << "not svg";
+  const Outcome bad = run("compare " + img + " " + dir.path("bad.svg") + " --run none");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("bad.svg"), std::string::npos) << bad.out;
+  EXPECT_EQ(run("compare " + img + " --run inkscape").code, 1);
+  EXPECT_EQ(run("compare " + img + " --run none").code, 1);
+  EXPECT_EQ(run("compare " + img + " " + svg + " --run none --overlay " + dir.path("ov.jpg")).code, 1);
+  EXPECT_FALSE(fs::exists(dir.path("ov.jpg")));
+}

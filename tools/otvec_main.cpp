@@ -2,6 +2,7 @@
 // input -> points -> reconstruction -> exporters for each input, and reports.
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input, 3 output failure.
+#include "compare_command.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
 #include "otvec/export.h"
@@ -358,6 +359,7 @@ void on_signal(int sig) {
 } // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "compare") return compare_main(argc - 1, argv + 1);
   Settings s;
   CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
                "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
