@@ -23,6 +23,7 @@ otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 
 otvec_test(compare_test)
+otvec_test(tidy_test)
 
 otvec_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")

@@ -10,6 +10,7 @@
 #include "otvec/polylines.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
+#include "otvec/tidy.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -63,6 +64,7 @@ struct Settings {
   std::string engine = "otvec";
   std::string width_model = "auto";
   double max_width = -1;
+  std::string tidy = "auto";
   // front end
   std::string mode = "gray";
   bool invert = false;
@@ -267,6 +269,16 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     throw Failure{kBadInput, progress.name + ": " + e.what()};
   }
   if (show_bar) say("\n");
+  // Structure at the scale of the strokes (images): ends that stop short of a stroke join it,
+  // junctions closer than a stroke width become one, spurs shorter than one go.
+  otvec::TidyStats tidied;
+  const bool tidy = s.tidy == "on" || (s.tidy == "auto" && image);
+  if (tidy) {
+    otvec::TidyOptions to;
+    to.min_width = image ? 1.0 : 0.0;
+    tidied = otvec::tidy_structure(res.result, to);
+    for (auto& level : res.levels) otvec::tidy_structure(level, to);
+  }
   const auto t2 = Clock::now();
 
   // 3. Exporters.
@@ -334,6 +346,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["blocked_collapses"] = res.stats.blocked;
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
   j["simulations"] = res.stats.simulations;
+  if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"specks", tidied.specks}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
@@ -392,6 +405,9 @@ int main(int argc, char** argv) {
   app.add_option("--width-model", s.width_model, "images: auto contracts each stroke onto its centerline; band gives "
                                                  "edges a measure as wide as their ink; none is the thesis's model")
       ->check(CLI::IsMember({"auto", "band", "none"}))->capture_default_str()->group(eng);
+  app.add_option("--tidy", s.tidy, "join ends that stop short of a stroke, merge junctions closer than a stroke "
+                                   "width, prune shorter spurs: auto (images), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
   app.add_option("--max-width", s.max_width, "give edges a band measure of the optimal width up to W (point sets)")->group(eng);
 
   auto* fe = "Front end";

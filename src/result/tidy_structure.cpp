@@ -1,0 +1,448 @@
+// Structure clean-up of a reconstruction's graph: snap dangling ends onto the stroke they stop
+// short of, merge junctions closer than a stroke width, prune spurs shorter than one. Every
+// change is checked against the edges around it (exact predicates) so that the output stays an
+// embedding.
+#include "otvec/tidy.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace otvec {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using KPoint = Kernel::Point_2;
+using KSegment = Kernel::Segment_2;
+
+constexpr double kAhead = 0.866;    // cos 30 degrees
+constexpr double kFaint = 0.25;     // a branch with under this share of its stroke's ink per length is faint
+constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
+
+double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// The point of segment (a, b) nearest to p, and its parameter in [0, 1].
+std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
+  const double ux = b.x - a.x, uy = b.y - a.y, len2 = ux * ux + uy * uy;
+  const double t = len2 > 0 ? std::clamp(((p.x - a.x) * ux + (p.y - a.y) * uy) / len2, 0.0, 1.0) : 0;
+  return {{a.x + t * ux, a.y + t * uy}, t};
+}
+
+class Graph {
+public:
+  Graph(Reconstruction& r, const TidyOptions& o) : r_(r), o_(o), inc_(r.vertices.size()) {
+    for (size_t e = 0; e < r.edges.size(); ++e) {
+      inc_[r.edges[e].a].push_back(static_cast<int>(e));
+      inc_[r.edges[e].b].push_back(static_cast<int>(e));
+      max_width_ = std::max(max_width_, width(static_cast<int>(e)));
+    }
+    double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
+    for (const Vec2& v : r.vertices) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y);
+    x0_ = std::isfinite(x0) ? x0 : 0;
+    y0_ = std::isfinite(y0) ? y0 : 0;
+    cell_ = std::max(4 * max_width_, 1e-9);
+    for (size_t e = 0; e < r.edges.size(); ++e) register_edge(static_cast<int>(e));
+  }
+
+  size_t snap_ends();
+  size_t merge_junctions();
+  size_t prune_spurs();
+  size_t drop_specks();
+  void compact();
+
+private:
+  ResultEdge& edge(int e) { return r_.edges[e]; }
+  bool alive(int e) const { return r_.edges[e].a >= 0; }
+  Vec2 pos(int v) const { return r_.vertices[v]; }
+  int degree(int v) const { return static_cast<int>(inc_[v].size()); }
+  int other(int e, int v) const { return r_.edges[e].a == v ? r_.edges[e].b : r_.edges[e].a; }
+  double width(int e) const { return std::max(r_.edges[e].width, o_.min_width); }
+  double length(int e) const { return dist(pos(r_.edges[e].a), pos(r_.edges[e].b)); }
+  void detach(int e, int v) { inc_[v].erase(std::find(inc_[v].begin(), inc_[v].end(), e)); }
+
+  // Uniform grid of edges by bounding box (a superset: edges stay in cells they have left).
+  struct Cell { long long key; int edge; };
+  long long key(int cx, int cy) const { return (static_cast<long long>(cx) << 32) ^ static_cast<unsigned>(cy); }
+  int cx(double x) const { return static_cast<int>(std::floor((x - x0_) / cell_)); }
+  int cy(double y) const { return static_cast<int>(std::floor((y - y0_) / cell_)); }
+  void register_box(int e, Vec2 a, Vec2 b) {
+    for (int y = cy(std::min(a.y, b.y)); y <= cy(std::max(a.y, b.y)); ++y)
+      for (int x = cx(std::min(a.x, b.x)); x <= cx(std::max(a.x, b.x)); ++x) cells_.push_back({key(x, y), e});
+    sorted_ = false;
+  }
+  void register_edge(int e) { register_box(e, pos(edge(e).a), pos(edge(e).b)); }
+  // Live edges whose cells meet the box around a and b grown by `margin`.
+  std::vector<int> edges_near(Vec2 a, Vec2 b, double margin) {
+    if (!sorted_) {
+      std::sort(cells_.begin(), cells_.end(), [](const Cell& p, const Cell& q) { return p.key < q.key || (p.key == q.key && p.edge < q.edge); });
+      sorted_ = true;
+    }
+    std::vector<int> out;
+    for (int y = cy(std::min(a.y, b.y) - margin); y <= cy(std::max(a.y, b.y) + margin); ++y)
+      for (int x = cx(std::min(a.x, b.x) - margin); x <= cx(std::max(a.x, b.x) + margin); ++x) {
+        const long long k = key(x, y);
+        auto it = std::lower_bound(cells_.begin(), cells_.end(), Cell{k, -1}, [](const Cell& p, const Cell& q) {
+          return p.key < q.key || (p.key == q.key && p.edge < q.edge);
+        });
+        for (; it != cells_.end() && it->key == k; ++it)
+          if (alive(it->edge)) out.push_back(it->edge);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // Would segment (p, q), drawn between vertices vp and vq, meet a live edge other than those
+  // in `ignore` anywhere but at vp or vq?
+  bool crosses(Vec2 p, Vec2 q, int vp, int vq, const std::vector<int>& ignore) {
+    const KSegment s(KPoint(p.x, p.y), KPoint(q.x, q.y));
+    for (int e : edges_near(p, q, 0)) {
+      if (std::find(ignore.begin(), ignore.end(), e) != ignore.end()) continue;
+      const ResultEdge& g = edge(e);
+      const bool shares = g.a == vp || g.b == vp || g.a == vq || g.b == vq;
+      const KSegment t(KPoint(pos(g.a).x, pos(g.a).y), KPoint(pos(g.b).x, pos(g.b).y));
+      if (!shares) {
+        if (CGAL::do_intersect(s, t)) return true;
+        continue;
+      }
+      // Sharing a vertex: they may only touch there (no overlap along a line).
+      const auto hit = CGAL::intersection(s, t);
+      if (hit && boost::get<KSegment>(&*hit)) return true;
+    }
+    return false;
+  }
+
+  // Edges of the chain from end v through degree-2 vertices, up to `reach` of length.
+  std::vector<int> chain_from(int v, double reach) const {
+    std::vector<int> out;
+    int cur = v, prev_edge = -1;
+    double walked = 0;
+    while (walked <= reach) {
+      int next_edge = -1;
+      for (int e : inc_[cur])
+        if (e != prev_edge) { next_edge = e; break; }
+      if (next_edge < 0) break;
+      out.push_back(next_edge);
+      walked += length(next_edge);
+      cur = other(next_edge, cur);
+      prev_edge = next_edge;
+      if (degree(cur) != 2) break;
+    }
+    return out;
+  }
+
+  // Splits edge e at parameter t by vertex v (already at the split point): e keeps (a, v), a new
+  // edge takes (v, b), each with its share of the mass and costs.
+  void split(int e, double t, int v) {
+    ResultEdge second = edge(e);
+    ResultEdge& first = edge(e);
+    const int b = first.b;
+    for (double* f : {&first.mass, &first.normal, &first.tangential}) *f *= t;
+    for (double* f : {&second.mass, &second.normal, &second.tangential}) *f *= 1 - t;
+    first.b = v;
+    second.a = v;
+    detach(e, b);
+    inc_[v].push_back(e);
+    const int n = static_cast<int>(r_.edges.size());
+    r_.edges.push_back(second);
+    inc_[v].push_back(n);
+    inc_[b].push_back(n);
+    register_edge(n);
+  }
+
+  void kill_edge(int e, int mass_to) {
+    r_.vertex_mass[mass_to] += edge(e).mass;
+    detach(e, edge(e).a);
+    detach(e, edge(e).b);
+    edge(e).a = edge(e).b = -1;
+  }
+
+  Reconstruction& r_;
+  const TidyOptions& o_;
+  std::vector<std::vector<int>> inc_;
+  std::vector<Cell> cells_;
+  bool sorted_ = false;
+  double max_width_ = 0, x0_ = 0, y0_ = 0, cell_ = 1;
+};
+
+size_t Graph::snap_ends() {
+  size_t done = 0;
+  const size_t nv = r_.vertices.size();
+  for (size_t vi = 0; vi < nv; ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 1) continue;
+    const int ev = inc_[v][0];
+    const int u = other(ev, v);
+    const Vec2 pv = pos(v), pu = pos(u);
+    const double len = dist(pv, pu);
+    if (len <= 0) continue;
+    const Vec2 dir{(pv.x - pu.x) / len, (pv.y - pu.y) / len};
+    const double reach_max = o_.snap * std::max(width(ev), max_width_);
+    const std::vector<int> own = chain_from(v, 3 * reach_max);
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity(), best_t = 0;
+    Vec2 best_p;
+    for (int e : edges_near(pv, pv, reach_max)) {
+      const ResultEdge& g = edge(e);
+      if (g.a == v || g.b == v || g.a == u || g.b == u) continue;
+      if (std::find(own.begin(), own.end(), e) != own.end()) continue;
+      const auto [p, t] = closest_on_segment(pos(g.a), pos(g.b), pv);
+      const double d = dist(p, pv);
+      if (d > o_.snap * std::max(width(ev), width(e)) || d >= best_d) continue;
+      // Ahead of the end: within 30 degrees of the stroke's direction.
+      if (d > 1e-12 && ((p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y) < kAhead * d) continue;
+      best = e, best_d = d, best_t = t, best_p = p;
+    }
+    if (best < 0) continue;
+    const ResultEdge g = edge(best);
+    // Near an end of the edge: join that vertex instead of splitting the edge.
+    const double to_a = dist(best_p, pos(g.a)), to_b = dist(best_p, pos(g.b));
+    const double near = 0.5 * std::max(width(ev), width(best));
+    int w = -1;
+    if (std::min(to_a, to_b) <= near) {
+      w = to_a <= to_b ? g.a : g.b;
+      bool adjacent = false;
+      for (int f : inc_[w]) adjacent |= other(f, w) == v || other(f, w) == u;
+      if (adjacent || crosses(pv, pos(w), v, w, {ev})) continue;
+    } else {
+      if (crosses(pv, best_p, v, -1, {ev, best})) continue;
+      w = static_cast<int>(r_.vertices.size());
+      r_.vertices.push_back(best_p);
+      r_.vertex_mass.push_back(0);
+      inc_.emplace_back();
+      split(best, best_t, w);
+    }
+    // The end goes on to the stroke by a connecting edge, which carries no ink of its own; the
+    // end's own edge keeps its place.
+    ResultEdge link;
+    link.a = v;
+    link.b = w;
+    link.width = edge(ev).width;
+    const int n = static_cast<int>(r_.edges.size());
+    r_.edges.push_back(link);
+    inc_[v].push_back(n);
+    inc_[w].push_back(n);
+    register_edge(n);
+    ++done;
+  }
+  return done;
+}
+
+size_t Graph::merge_junctions() {
+  size_t done = 0;
+  for (bool again = true; again;) {
+    again = false;
+    for (size_t ei = 0; ei < r_.edges.size(); ++ei) {
+      const int e = static_cast<int>(ei);
+      if (!alive(e)) continue;
+      const int a = edge(e).a, b = edge(e).b;
+      if (degree(a) < 3 || degree(b) < 3) continue;
+      double w = 0;
+      for (int v : {a, b})
+        for (int f : inc_[v]) w = std::max(w, width(f));
+      if (length(e) > o_.merge * w) continue;
+      // The merged vertex sits between the two, weighted by degree.
+      const double da = degree(a), db = degree(b);
+      const Vec2 m{(da * pos(a).x + db * pos(b).x) / (da + db), (da * pos(a).y + db * pos(b).y) / (da + db)};
+      std::vector<int> moved;
+      for (int v : {a, b})
+        for (int f : inc_[v])
+          if (f != e) moved.push_back(f);
+      // Two edges to the same neighbour would coincide: leave such pairs alone.
+      std::vector<int> ends;
+      for (int f : moved) ends.push_back(other(f, edge(f).a == a || edge(f).b == a ? a : b));
+      std::vector<int> sorted_ends = ends;
+      std::sort(sorted_ends.begin(), sorted_ends.end());
+      if (std::adjacent_find(sorted_ends.begin(), sorted_ends.end()) != sorted_ends.end()) continue;
+      std::vector<int> ignore = moved;
+      ignore.push_back(e);
+      bool blocked = false;
+      for (size_t k = 0; k < moved.size() && !blocked; ++k) blocked = crosses(m, pos(ends[k]), a, ends[k], ignore);
+      // The moved edges among themselves share only the merged vertex; check them pairwise.
+      for (size_t i = 0; i < moved.size() && !blocked; ++i)
+        for (size_t j = i + 1; j < moved.size() && !blocked; ++j) {
+          const KSegment s(KPoint(m.x, m.y), KPoint(pos(ends[i]).x, pos(ends[i]).y));
+          const KSegment t(KPoint(m.x, m.y), KPoint(pos(ends[j]).x, pos(ends[j]).y));
+          const auto hit = CGAL::intersection(s, t);
+          blocked = hit && boost::get<KSegment>(&*hit);
+        }
+      if (blocked) continue;
+      kill_edge(e, a);
+      for (int f : std::vector<int>(inc_[b])) {
+        ResultEdge& g = edge(f);
+        (g.a == b ? g.a : g.b) = a;
+        inc_[a].push_back(f);
+      }
+      inc_[b].clear();
+      r_.vertex_mass[a] += r_.vertex_mass[b];
+      r_.vertex_mass[b] = 0;
+      r_.vertices[a] = m;
+      for (int f : inc_[a]) register_edge(f);
+      ++done;
+      again = true;
+    }
+  }
+  return done;
+}
+
+size_t Graph::prune_spurs() {
+  size_t done = 0;
+  const size_t nv = r_.vertices.size();
+  for (size_t vi = 0; vi < nv; ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 1) continue;
+    // Walk to the first vertex that is not of degree 2.
+    std::vector<int> chain, verts{v};
+    int cur = v, prev = -1;
+    double len = 0;
+    while (true) {
+      int next = -1;
+      for (int e : inc_[cur])
+        if (e != prev) { next = e; break; }
+      if (next < 0) break;
+      chain.push_back(next);
+      len += length(next);
+      cur = other(next, cur);
+      prev = next;
+      if (degree(cur) != 2 || cur == v) break;
+      verts.push_back(cur);
+    }
+    if (degree(cur) < 3) continue;
+    double w = 0, density = 0, mass = 0;
+    for (int f : inc_[cur])
+      if (f != prev && length(f) > 0) {
+        w = std::max(w, width(f));
+        density = std::max(density, edge(f).mass / length(f));
+      }
+    for (int e : chain) mass += edge(e).mass;
+    // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
+    // with far less ink per length than the stroke it hangs from.
+    const bool short_spur = len <= o_.spur * w;
+    const bool faint_spur = len <= kFaintReach * w && mass < kFaint * density * len;
+    if (!short_spur && !faint_spur) continue;
+    for (int e : chain) kill_edge(e, cur);
+    for (int u : verts) {
+      r_.vertex_mass[cur] += r_.vertex_mass[u];
+      r_.vertex_mass[u] = 0;
+    }
+    ++done;
+  }
+  return done;
+}
+
+size_t Graph::drop_specks() {
+  // The drawing's typical ink per length and stroke width (mass-weighted medians).
+  std::vector<std::pair<double, double>> dens, wid;  // (value, mass)
+  for (size_t e = 0; e < r_.edges.size(); ++e) {
+    const int i = static_cast<int>(e);
+    if (!alive(i) || edge(i).mass <= 0 || length(i) <= 0) continue;
+    dens.push_back({edge(i).mass / length(i), edge(i).mass});
+    wid.push_back({width(i), edge(i).mass});
+  }
+  auto median = [](std::vector<std::pair<double, double>>& v) {
+    std::sort(v.begin(), v.end());
+    double total = 0, acc = 0;
+    for (auto& [x, m] : v) total += m;
+    for (auto& [x, m] : v)
+      if ((acc += m) >= 0.5 * total) return x;
+    return v.empty() ? 0.0 : v.back().first;
+  };
+  if (dens.empty()) return 0;
+  const double w = median(wid);
+  const double least = o_.speck * median(dens) * w;
+  size_t done = 0;
+  std::vector<char> seen(r_.vertices.size(), 0);
+  std::vector<int> stack, verts, edges;
+  for (size_t s = 0; s < r_.vertices.size(); ++s) {
+    if (seen[s] || inc_[s].empty()) continue;
+    verts.clear();
+    edges.clear();
+    stack.assign(1, static_cast<int>(s));
+    seen[s] = 1;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      verts.push_back(v);
+      for (int e : inc_[v]) {
+        if (edge(e).a == v) edges.push_back(e);  // each edge once, from its first vertex
+        const int u = other(e, v);
+        if (!seen[u]) { seen[u] = 1; stack.push_back(u); }
+      }
+    }
+    double mass = 0, mx = 0, my = 0;
+    for (int e : edges) {
+      const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+      mass += edge(e).mass;
+      mx += edge(e).mass * 0.5 * (a.x + b.x);
+      my += edge(e).mass * 0.5 * (a.y + b.y);
+    }
+    for (int v : verts) {
+      mass += r_.vertex_mass[v];
+      mx += r_.vertex_mass[v] * pos(v).x;
+      my += r_.vertex_mass[v] * pos(v).y;
+    }
+    if (mass >= least) continue;
+    // A speck: one isolated vertex with all its mass, at its centre of mass.
+    for (int e : edges) kill_edge(e, verts[0]);
+    for (int v : verts) r_.vertex_mass[v] = 0;
+    if (mass > 0) {
+      r_.vertices[verts[0]] = {mx / mass, my / mass};
+      r_.vertex_mass[verts[0]] = mass;
+      r_.isolated.push_back({r_.vertices[verts[0]], mass});
+    }
+    ++done;
+  }
+  return done;
+}
+
+void Graph::compact() {
+  // Vertices left with no edge and no mass go; the others are numbered again.
+  std::vector<char> used(r_.vertices.size(), 0);
+  for (const ResultEdge& e : r_.edges)
+    if (e.a >= 0) used[e.a] = used[e.b] = 1;
+  for (const ResultEdge& e : r_.filtered_edges) used[e.a] = used[e.b] = 1;
+  std::vector<int> index(r_.vertices.size(), -1);
+  std::vector<Vec2> vertices;
+  std::vector<double> masses;
+  for (size_t v = 0; v < r_.vertices.size(); ++v) {
+    if (!used[v] && r_.vertex_mass[v] <= 0) continue;
+    index[v] = static_cast<int>(vertices.size());
+    vertices.push_back(r_.vertices[v]);
+    masses.push_back(r_.vertex_mass[v]);
+  }
+  std::vector<ResultEdge> kept;
+  for (const ResultEdge& e : r_.edges) {
+    if (e.a < 0) continue;
+    ResultEdge f = e;
+    const double len = dist(pos(f.a), pos(f.b));
+    f.relevance = f.normal + f.tangential > 0 ? f.mass * len * len / (f.normal + f.tangential)
+                                              : std::numeric_limits<double>::infinity();
+    f.a = index[f.a];
+    f.b = index[f.b];
+    kept.push_back(f);
+  }
+  for (ResultEdge& e : r_.filtered_edges) e.a = index[e.a], e.b = index[e.b];
+  r_.edges.swap(kept);
+  r_.vertices.swap(vertices);
+  r_.vertex_mass.swap(masses);
+}
+
+} // namespace
+
+TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options) {
+  TidyStats stats;
+  if (r.edges.empty()) return stats;
+  Graph g(r, options);
+  if (options.snap > 0) stats.snapped = g.snap_ends();
+  if (options.merge > 0) stats.merged = g.merge_junctions();
+  if (options.spur > 0) stats.pruned = g.prune_spurs();
+  if (options.speck > 0) stats.specks = g.drop_specks();
+  g.compact();
+  return stats;
+}
+
+} // namespace otvec

@@ -1,0 +1,185 @@
+// Structure clean-up: ends that stop short of a stroke join it, split X-junctions become one
+// vertex, spurs and specks go; never a crossing, and the mass stays.
+#include "helpers.h"
+#include "otvec/tidy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace otvec;
+using namespace otvec::test;
+
+namespace {
+
+// A result built by hand: edges with mass proportional to length (ink density `density`).
+struct Builder {
+  Reconstruction r;
+  int vertex(double x, double y) {
+    r.vertices.push_back({x, y});
+    r.vertex_mass.push_back(0);
+    return static_cast<int>(r.vertices.size()) - 1;
+  }
+  void edge(int a, int b, double width, double density = 1) {
+    ResultEdge e;
+    e.a = a;
+    e.b = b;
+    e.width = width;
+    e.mass = density * std::hypot(r.vertices[a].x - r.vertices[b].x, r.vertices[a].y - r.vertices[b].y);
+    e.normal = 0.01 * e.mass;
+    e.tangential = 0.01 * e.mass;
+    r.edges.push_back(e);
+  }
+};
+
+// Isolated vertices are vertices with mass: result_mass counts them.
+double mass_of(const Reconstruction& r) { return result_mass(r); }
+
+// The vertices of degree d, by position.
+std::vector<Vec2> with_degree(const Reconstruction& r, int d) {
+  std::vector<Vec2> out;
+  const auto deg = degrees(r);
+  for (size_t v = 0; v < deg.size(); ++v)
+    if (deg[v] == d) out.push_back(r.vertices[v]);
+  return out;
+}
+
+TEST(Tidy, EndShortOfAStrokeMakesAT) {
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(100, 0);
+  b.edge(h0, h1, 4);
+  const int v0 = b.vertex(50, 40), v1 = b.vertex(50, 3);  // stops 3 px short of the line
+  b.edge(v0, v1, 2);
+  const double mass = mass_of(b.r);
+  const TidyStats s = tidy_structure(b.r, {});
+  EXPECT_EQ(s.snapped, 1u);
+  const auto t = with_degree(b.r, 3);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t[0].x, 50, 1e-9);
+  EXPECT_NEAR(t[0].y, 0, 1e-9);
+  EXPECT_EQ(with_degree(b.r, 1).size(), 3u);  // the three free ends
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // The end's own edge kept its place: the vertex at (50, 3) is still there.
+  bool kept = false;
+  for (const Vec2& p : with_degree(b.r, 2)) kept |= std::abs(p.y - 3) < 1e-9;
+  EXPECT_TRUE(kept);
+}
+
+TEST(Tidy, SplitCrossingBecomesOneXJunction) {
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(100, 0);
+  b.edge(h0, h1, 4);
+  const int u0 = b.vertex(50, -40), u1 = b.vertex(50.5, -2.5);
+  const int d0 = b.vertex(51, 40), d1 = b.vertex(49.5, 2.5);
+  b.edge(u0, u1, 4);
+  b.edge(d0, d1, 4);
+  const double mass = mass_of(b.r);
+  tidy_structure(b.r, {});
+  const auto x = with_degree(b.r, 4);
+  ASSERT_EQ(x.size(), 1u) << "degree-3 vertices: " << with_degree(b.r, 3).size();
+  EXPECT_NEAR(x[0].x, 50, 1.0);
+  EXPECT_NEAR(x[0].y, 0, 1e-9);
+  EXPECT_TRUE(with_degree(b.r, 3).empty());
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, ShortAndFaintSpursGoStrongBranchesStay) {
+  Builder b;
+  const int a = b.vertex(0, 0), j = b.vertex(50, 0), c = b.vertex(100, 0);
+  b.edge(a, j, 4);
+  b.edge(j, c, 4);
+  const int s = b.vertex(52, 3);     // 3.6 px: shorter than the stroke is wide
+  b.edge(j, s, 4);
+  const int j2 = b.vertex(80, 0);    // split j-c at 80 for a second junction
+  b.r.edges[1].b = j2;
+  b.edge(j2, c, 4);
+  const int f = b.vertex(80, 10);    // 10 px, almost no ink: a speck pulled onto the line
+  b.edge(j2, f, 4, 0.05);
+  const int k = b.vertex(20, 0);     // split a-j at 20 for a third junction
+  b.r.edges[0].b = k;
+  b.edge(k, j, 4);
+  const int g = b.vertex(20, 10);    // 10 px of full ink: a real branch
+  b.edge(k, g, 4);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {});
+  EXPECT_EQ(st.pruned, 2u);
+  const auto ends = with_degree(b.r, 1);
+  ASSERT_EQ(ends.size(), 3u);  // the line's two ends and the real branch
+  bool branch = false;
+  for (const Vec2& p : ends) branch |= p.x == 20 && p.y == 10;
+  EXPECT_TRUE(branch);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
+TEST(Tidy, GapsFarOrBehindStayOpen) {
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(100, 0);
+  b.edge(h0, h1, 4);
+  const int far0 = b.vertex(20, 40), far1 = b.vertex(20, 15);   // 15 px away: a real gap
+  b.edge(far0, far1, 2);
+  const int side0 = b.vertex(60, 3), side1 = b.vertex(80, 3);   // runs beside the line
+  b.edge(side0, side1, 2);
+  const int slant0 = b.vertex(30, 2), slant1 = b.vertex(40, 6);  // leaves it at a slant: no end points at it
+  b.edge(slant0, slant1, 2);
+  const TidyStats s = tidy_structure(b.r, {});
+  EXPECT_EQ(s.snapped, 0u);
+  EXPECT_TRUE(with_degree(b.r, 3).empty());
+}
+
+TEST(Tidy, NeverMakesACrossing) {
+  // The end would reach the line only across another stroke in the way.
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(100, 0);
+  b.edge(h0, h1, 4);
+  const int w0 = b.vertex(45, 2), w1 = b.vertex(55, 2);
+  b.edge(w0, w1, 1);
+  const int v0 = b.vertex(50, 40), v1 = b.vertex(50, 4);
+  b.edge(v0, v1, 4);
+  tidy_structure(b.r, {});
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, SpecksBecomeIsolatedVertices) {
+  Builder b;
+  const int a = b.vertex(0, 0), c = b.vertex(100, 0);
+  b.edge(a, c, 4);
+  const int s0 = b.vertex(50, 30), s1 = b.vertex(51, 31);  // a speck: ink of 1.4 px, stroke 4 wide
+  b.edge(s0, s1, 4);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {});
+  EXPECT_EQ(st.specks, 1u);
+  EXPECT_EQ(b.r.edges.size(), 1u);
+  ASSERT_EQ(b.r.isolated.size(), 1u);
+  EXPECT_NEAR(b.r.isolated[0].position.x, 50.5, 1e-9);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
+TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
+  // Noisy crossing lines and a star with outliers, through the engine, then tidied.
+  size_t runs = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    auto pts = sample_polyline({{0, 50}, {100, 50}}, false, 300);
+    const auto v = sample_polyline({{50, 0}, {50, 100}}, false, 300);
+    pts.insert(pts.end(), v.begin(), v.end());
+    const auto star = sample_polyline(star_corners(5, 40, 18, {160, 50}), true, 600);
+    pts.insert(pts.end(), star.begin(), star.end());
+    add_noise(pts, 0.8, seed);
+    add_outliers(pts, 40, 0, 0, 210, 100, seed + 100);
+    ReconstructOptions o;
+    o.tolerance = 1.5;
+    o.seed = seed;
+    ReconstructResult res = reconstruct(pts, o);
+    const double mass = mass_of(res.result);
+    TidyOptions to;
+    to.min_width = 3;
+    tidy_structure(res.result, to);
+    EXPECT_FALSE(has_crossing_edges(res.result)) << "seed " << seed;
+    EXPECT_NEAR(mass_of(res.result), mass, 1e-9 * mass) << "seed " << seed;
+    ++runs;
+  }
+  EXPECT_EQ(runs, 20u);
+}
+
+} // namespace
