@@ -51,7 +51,9 @@ TEST(Tidy, EndShortOfAStrokeMakesAT) {
   const int v0 = b.vertex(50, 40), v1 = b.vertex(50, 3);  // stops 3 px short of the line
   b.edge(v0, v1, 2);
   const double mass = mass_of(b.r);
-  const TidyStats s = tidy_structure(b.r, {});
+  TidyOptions o;
+  o.straighten = 0;  // keep the end's old vertex, to see it
+  const TidyStats s = tidy_structure(b.r, o);
   EXPECT_EQ(s.snapped, 1u);
   const auto t = with_degree(b.r, 3);
   ASSERT_EQ(t.size(), 1u);
@@ -139,6 +141,20 @@ TEST(Tidy, NeverMakesACrossing) {
   b.edge(v0, v1, 4);
   tidy_structure(b.r, {});
   EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, SmallKinksAreStraightenedRealBendsStay) {
+  Builder b;
+  const int a = b.vertex(0, 0), k = b.vertex(10, 0.3), c = b.vertex(20, 0), bend = b.vertex(30, 5);
+  b.edge(a, k, 4);
+  b.edge(k, c, 4);
+  b.edge(c, bend, 4);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {});
+  EXPECT_EQ(st.straightened, 1u);
+  ASSERT_EQ(b.r.edges.size(), 2u);
+  EXPECT_EQ(b.r.vertices.size(), 3u);  // the kink's vertex is gone, the bend's stays
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
 TEST(Tidy, SpecksBecomeIsolatedVertices) {

@@ -346,7 +346,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["blocked_collapses"] = res.stats.blocked;
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
   j["simulations"] = res.stats.simulations;
-  if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"specks", tidied.specks}};
+  if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"specks", tidied.specks}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},

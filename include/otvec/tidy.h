@@ -16,6 +16,7 @@ struct TidyOptions {
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
+  double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
 };
 
@@ -24,6 +25,7 @@ struct TidyStats {
   size_t snapped = 0;  //!< dangling ends joined to an edge
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
+  size_t straightened = 0; //!< kinks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices
 };
 

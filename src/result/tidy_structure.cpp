@@ -52,6 +52,7 @@ public:
   size_t merge_junctions();
   size_t prune_spurs();
   size_t drop_specks();
+  size_t straighten(double deviation);
   void compact();
 
 private:
@@ -334,6 +335,52 @@ size_t Graph::prune_spurs() {
   return done;
 }
 
+// Removes the vertices of degree 2 that sit within `deviation` of the chord of their two
+// neighbours (small kinks, most often beside junctions), lightest kink first; each neighbour
+// of a removed vertex keeps its place this pass.
+size_t Graph::straighten(double deviation) {
+  std::vector<std::pair<double, int>> kinks;
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 2) continue;
+    const int a = other(inc_[v][0], v), b = other(inc_[v][1], v);
+    if (a == b) continue;
+    const double d = dist(pos(v), closest_on_segment(pos(a), pos(b), pos(v)).first);
+    if (d <= deviation) kinks.push_back({d, v});
+  }
+  std::sort(kinks.begin(), kinks.end());
+  std::vector<char> fixed(r_.vertices.size(), 0);
+  size_t done = 0;
+  for (const auto& [d, v] : kinks) {
+    if (fixed[v] || degree(v) != 2) continue;
+    const int e1 = inc_[v][0], e2 = inc_[v][1];
+    const int a = other(e1, v), b = other(e2, v);
+    bool adjacent = false;
+    for (int f : inc_[a]) adjacent |= other(f, a) == b;
+    if (adjacent || crosses(pos(a), pos(b), a, b, {e1, e2})) continue;
+    // e1 becomes (a, b) with both edges' ink and costs; e2 goes.
+    ResultEdge& g = edge(e1);
+    const ResultEdge& h = edge(e2);
+    const double m = g.mass + h.mass;
+    g.width = m > 0 ? (g.width * g.mass + h.width * h.mass) / m : std::max(g.width, h.width);
+    g.mass = m;
+    g.normal += h.normal;
+    g.tangential += h.tangential;
+    (g.a == v ? g.a : g.b) = b;
+    r_.vertex_mass[a] += 0.5 * r_.vertex_mass[v];
+    r_.vertex_mass[b] += 0.5 * r_.vertex_mass[v];
+    r_.vertex_mass[v] = 0;
+    detach(e2, b);
+    inc_[b].push_back(e1);
+    edge(e2).a = edge(e2).b = -1;
+    inc_[v].clear();
+    register_edge(e1);
+    fixed[a] = fixed[b] = 1;
+    ++done;
+  }
+  return done;
+}
+
 size_t Graph::drop_specks() {
   // The drawing's typical ink per length and stroke width (mass-weighted medians).
   std::vector<std::pair<double, double>> dens, wid;  // (value, mass)
@@ -440,6 +487,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options) {
   if (options.snap > 0) stats.snapped = g.snap_ends();
   if (options.merge > 0) stats.merged = g.merge_junctions();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
+  if (options.straighten > 0) stats.straightened = g.straighten(options.straighten);
   if (options.speck > 0) stats.specks = g.drop_specks();
   g.compact();
   return stats;
