@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <random>
 
@@ -95,7 +96,9 @@ std::vector<Family> families() {
 // Every run ends with a valid triangulation (checked after every collapse), mass conserved to
 // 1e-9, no crossing edges, finite costs, and its target or tolerance honoured.
 TEST(Properties, InvariantsHoldOnThousandsOfInputs) {
-  const int per_family = 100;
+  // 100 inputs a family; OTVEC_PROPERTY_INPUTS sets fewer for slow (sanitizer) builds.
+  const char* env = std::getenv("OTVEC_PROPERTY_INPUTS");
+  const int per_family = env && std::atoi(env) > 0 ? std::atoi(env) : 100;
   size_t runs = 0, inputs = 0;
   for (const Family& f : families()) {
     for (int i = 0; i < per_family; ++i) {
