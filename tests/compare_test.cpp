@@ -207,6 +207,13 @@ TEST(DrawingCost, AgreesWithTheEngineOnANoisyPolygon) {
   EXPECT_LE(c.cost, 1.02 * res.result.cost);
   EXPECT_GE(c.cost, 0.6 * res.result.cost);
   EXPECT_EQ(c.segments, 4u);
+  // Noise-free points on the square: the engine finds the square and both plans are the same.
+  {
+    const auto exact_pts = sample_polyline({{20, 20}, {180, 20}, {180, 180}, {20, 180}}, true, 2000);
+    const ReconstructResult exact_res = reconstruct(exact_pts, o);
+    const DrawingCost same = cost_of_exported(dir, exact_pts, exact_res, 200, 200);
+    EXPECT_NEAR(same.cost, exact_res.result.cost, 0.01 * exact_res.result.cost);
+  }
   // Noise-free points on the segments themselves: both plans are the exact one.
   const auto clean = sample_polyline({{20, 20}, {180, 20}, {180, 180}, {20, 180}}, true, 400);
   const std::vector<std::vector<Vec2>> square{{{20, 20}, {180, 20}, {180, 180}, {20, 180}, {20, 20}}};
