@@ -22,6 +22,7 @@ using KSegment = Kernel::Segment_2;
 constexpr double kAhead = 0.866;    // cos 30 degrees
 constexpr double kFaint = 0.25;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
+constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
 
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
@@ -319,12 +320,15 @@ size_t Graph::prune_spurs() {
         w = std::max(w, width(f));
         density = std::max(density, edge(f).mass / length(f));
       }
-    for (int e : chain) mass += edge(e).mass;
+    double area = 0;  // of the chain's stroke: length x width
+    for (int e : chain) mass += edge(e).mass, area += length(e) * width(e);
     // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
     // with far less ink per length than the stroke it hangs from.
     const bool short_spur = len <= o_.spur * w;
     const bool faint_spur = len <= kFaintReach * w && mass < kFaint * density * len;
-    if (!short_spur && !faint_spur) continue;
+    // A branch whose ink covers little of its own stroke: a chain of specks, any length.
+    const bool sparse_spur = mass < kSparse * area;
+    if (!short_spur && !faint_spur && !sparse_spur) continue;
     for (int e : chain) kill_edge(e, cur);
     for (int u : verts) {
       r_.vertex_mass[cur] += r_.vertex_mass[u];
@@ -432,7 +436,9 @@ size_t Graph::drop_specks() {
       mx += r_.vertex_mass[v] * pos(v).x;
       my += r_.vertex_mass[v] * pos(v).y;
     }
-    if (mass >= least) continue;
+    double area = 0;
+    for (int e : edges) area += length(e) * width(e);
+    if (mass >= least && mass >= kSparse * area) continue;
     // A speck: one isolated vertex with all its mass, at its centre of mass.
     for (int e : edges) kill_edge(e, verts[0]);
     for (int v : verts) r_.vertex_mass[v] = 0;
