@@ -376,7 +376,8 @@ int main(int argc, char** argv) {
   Settings s;
   CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
                "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
-               "'x y [mass]' a line; '-' reads one from standard input).",
+               "'x y [mass]' a line; '-' reads one from standard input).\n"
+               "otvec compare IMAGE RESULT.svg... scores vector results against an image (otvec compare --help).",
                "otvec"};
   app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
   app.add_option("INPUT", s.inputs, "images or point sets")->required();
