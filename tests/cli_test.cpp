@@ -331,3 +331,21 @@ TEST(Cli, CompareRunsTheToolsAndWritesItsFigures) {
   EXPECT_EQ(run("compare " + img + " " + svg + " --run none --overlay " + dir.path("ov.jpg")).code, 1);
   EXPECT_FALSE(fs::exists(dir.path("ov.jpg")));
 }
+
+// The default tolerance follows the page: 1 px, and 0.6 px when specks hold much of the ink.
+TEST(Cli, SpeckledPagesGetATighterTolerance) {
+  TempDir dir;
+  cv::Mat img(200, 200, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {20, 100}, {180, 100}, cv::Scalar(0), 4);
+  const std::string clean = write_image(dir, "clean.png", img);
+  for (int y = 6; y < 195; y += 14)
+    for (int x = 6; x < 195; x += 14)
+      if (std::abs(y - 100) > 8) cv::rectangle(img, {x, y}, {x + 1, y + 1}, cv::Scalar(0), cv::FILLED);
+  const std::string speckled = write_image(dir, "speckled.png", img);
+  for (const auto& [path, tol] : {std::pair{clean, 1.0}, std::pair{speckled, 0.6}}) {
+    const Outcome r = run(path + " -o " + dir.path("o.svg") + " -q --stats " + dir.path("s.json"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto j = nlohmann::json::parse(std::ifstream(dir.path("s.json")));
+    EXPECT_EQ(j["options"]["tolerance"].get<double>(), tol) << path << " speck fraction " << j["speck_fraction"];
+  }
+}

@@ -217,6 +217,28 @@ TEST(Raster, CropAndScaleKeepTheFrame) {
 }
 
 // Stroke widths from the distance transform, and contraction onto the centreline.
+TEST(Raster, SpeckFractionCountsBlobsNotStrokes) {
+  TempDir dir;
+  cv::Mat img(200, 200, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {20, 100}, {180, 100}, cv::Scalar(0), 5);
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Value;
+  o.threshold = 0.5;
+  o.stroke_widths = true;
+  EXPECT_EQ(read_image_points(write_image(dir, "line.png", img), o).speck_fraction, 0.0);
+  // Add 3 x 3 specks: as many speck pixels as stroke pixels, give or take.
+  const int stroke = cv::countNonZero(img < 128);
+  int specks = 0;
+  for (int y = 5; y < 195 && specks * 9 < stroke; y += 12)
+    for (int x = 5; x < 195 && specks * 9 < stroke; x += 12)
+      if (std::abs(y - 100) > 8) {
+        cv::rectangle(img, {x, y}, {x + 2, y + 2}, cv::Scalar(0), cv::FILLED);
+        ++specks;
+      }
+  const double f = read_image_points(write_image(dir, "specks.png", img), o).speck_fraction;
+  EXPECT_NEAR(f, 0.5, 0.05);
+}
+
 TEST(Raster, StrokeWidthsAndContraction) {
   TempDir dir;
   cv::Mat img(80, 200, CV_8UC1, cv::Scalar(255));

@@ -157,6 +157,13 @@ otvec::RasterOptions raster_options(const Settings& s) {
   return o;
 }
 
+// The default tolerance for an image, in pixels: 1 px, and 0.6 px on speckled pages (over 8% of
+// the ink in specks), where a tighter fit keeps specks from being drawn into the lines. Measured
+// on the samples: speck fractions 0.16 and 0.39 on the two speckled scans, at most 0.03 on the
+// others; at 0.6 px their F1 rises from 0.94 and 0.86 to 0.97 and 0.97, while the clean pages
+// keep 1 px, their best.
+double image_tolerance(double speck_fraction) { return speck_fraction > 0.08 ? 0.6 : 1.0; }
+
 // The progress bar on stderr: stage names, then collapses done / to do, rate and ETA.
 struct Progress {
   bool enabled = false;
@@ -197,7 +204,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   // 1. Input -> points.
   otvec::PointSet input;
   bool image = false;
-  double threshold_used = 0;
+  double threshold_used = 0, speck_fraction = 0;
   try {
     if (job.input == "-") {
       input = otvec::read_point_set(std::cin, "stdin", s.max_points, s.seed);
@@ -208,6 +215,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       otvec::RasterPoints rp = otvec::read_image_points(job.input, raster_options(s));
       input = std::move(rp.points);
       threshold_used = rp.threshold;
+      speck_fraction = rp.speck_fraction;
       image = true;
     }
   } catch (const otvec::IoError& e) {
@@ -243,7 +251,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     diag = std::hypot(x1 - x0, y1 - y0);
   }
   if (s.tolerance >= 0) eo.tolerance = s.tolerance;
-  else if (s.vertices == 0) eo.tolerance = image ? 1.0 : std::max(1e-300, 0.004 * diag);
+  else if (s.vertices == 0) eo.tolerance = image ? image_tolerance(speck_fraction) : std::max(1e-300, 0.004 * diag);
   if (s.tangential_tolerance >= 0) eo.tangential_tolerance = s.tangential_tolerance;
   else if (s.vertices == 0) eo.tangential_tolerance = 3 * eo.tolerance;
   // Width: "auto" contracts the ink onto its centerline in the front end (the engine then sees
@@ -333,6 +341,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["normal_cost"] = r.normal_cost;
   j["tangential_cost"] = r.tangential_cost;
   j["complete"] = r.complete;
+  if (image) j["speck_fraction"] = speck_fraction;
   j["seconds"] = {{"load", secs(t0, t1)},
                   {"triangulate", res.stats.seconds_triangulate},
                   {"simplify", res.stats.seconds_simplify},
@@ -389,7 +398,7 @@ int main(int argc, char** argv) {
   auto* eng = "Engine";
   app.add_option("-n,--vertices", s.vertices, "target vertex count (default: stop by --tolerance)")->group(eng);
   app.add_option("--tolerance", s.tolerance, "max RMS normal transport distance per edge, input units (images: pixels); "
-                                             "default 1 px for images, 0.4% of the diagonal for point sets")->group(eng);
+                                             "default 1 px for images (0.6 px on speckled pages), 0.4% of the diagonal for point sets")->group(eng);
   app.add_option("--tangential-tolerance", s.tangential_tolerance, "max RMS tangential transport distance per edge "
                                                                    "(default: 3x --tolerance when stopping by tolerance)")->group(eng);
   app.add_option("--levels", s.levels, "also write these vertex counts, e.g. 2000,500,100 (level in the file name)")

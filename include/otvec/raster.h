@@ -60,6 +60,7 @@ struct RasterPoints {
   double threshold = 0;     //!< the mass threshold applied (Otsu's when asked)
   bool inverted = false;    //!< true when light tones were taken as ink
   size_t kept_pixels = 0;   //!< pixels above the threshold, before max_points
+  double speck_fraction = 0; //!< with stroke widths: share of kept pixels in specks (blobs no longer than twice their width)
 };
 
 //! \brief Reads an image file (any format OpenCV reads: PNG, JPEG, TIFF, BMP, PGM/PPM, WebP;

@@ -240,6 +240,27 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
   }
 }
 
+// Share of the kept pixels that lie in specks: connected blobs whose area is at most twice the
+// square of their width (twice their largest inscribed radius), i.e. no longer than two widths.
+double speck_fraction(const cv::Mat& kept) {
+  cv::Mat labels, stats, centroids, dist;
+  const int n = cv::connectedComponentsWithStats(kept, labels, stats, centroids, 8, CV_32S);
+  cv::distanceTransform(kept, dist, cv::DIST_L2, 3);
+  std::vector<float> radius(n, 0);
+  for (int y = 0; y < kept.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const float* d = dist.ptr<float>(y);
+    for (int x = 0; x < kept.cols; ++x) radius[l[x]] = std::max(radius[l[x]], d[x]);
+  }
+  double speck = 0, total = 0;
+  for (int k = 1; k < n; ++k) {
+    const double area = stats.at<int>(k, cv::CC_STAT_AREA), width = 2.0 * radius[k];
+    total += area;
+    if (area <= 2 * width * width) speck += area;
+  }
+  return total > 0 ? speck / total : 0;
+}
+
 } // namespace
 
 bool looks_like_image(const std::string& path) {
@@ -398,7 +419,10 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
   });
   out.kept_pixels = pts.size();
-  if (!kept.empty() && !pts.empty()) assign_stroke_widths(kept, unit_len, opt.contract, pts);
+  if (!kept.empty() && !pts.empty()) {
+    out.speck_fraction = speck_fraction(kept);
+    assign_stroke_widths(kept, unit_len, opt.contract, pts);
+  }
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
     bad(name, "no ink above the threshold " + std::to_string(threshold) + "; try a lower --threshold");
