@@ -24,8 +24,9 @@ struct Outcome {
   std::string out;  // stdout and stderr together
 };
 
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(OTVEC_BINARY) + " " + args + " 2>&1";
+// Runs the binary with `args`, after the environment settings `env` ("NAME=value ...", may be empty).
+Outcome run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + std::string(OTVEC_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -303,17 +304,7 @@ TEST(Cli, CompareRunsTheToolsAndWritesItsFigures) {
   // Without potrace on the PATH: a note, and the other rows.
   const std::string svg = dir.path("runs/drawing.otvec.svg");
   const Outcome skip = run("compare " + img + " " + svg + " --run potrace --time drawing.otvec=1.5 --json -");
-  // (PATH is cleared for the compare process only.)
-  const Outcome no_path = [&] {
-    const std::string cmd = "PATH=/nonexistent " + std::string(OTVEC_BINARY) + " compare " + img + " " + svg + " --run potrace 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-    const int status = pclose(p);
-    return Outcome{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-  }();
+  const Outcome no_path = run("compare " + img + " " + svg + " --run potrace", "PATH=/nonexistent");
   EXPECT_EQ(no_path.code, 0) << no_path.out;
   EXPECT_NE(no_path.out.find("potrace is not installed; skipped"), std::string::npos) << no_path.out;
   EXPECT_NE(no_path.out.find("drawing.otvec.svg"), std::string::npos) << no_path.out;

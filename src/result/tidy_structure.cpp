@@ -118,23 +118,30 @@ private:
     return false;
   }
 
-  // Edges of the chain from end v through degree-2 vertices, up to `reach` of length.
-  std::vector<int> chain_from(int v, double reach) const {
-    std::vector<int> out;
-    int cur = v, prev_edge = -1;
-    double walked = 0;
-    while (walked <= reach) {
-      int next_edge = -1;
-      for (int e : inc_[cur])
-        if (e != prev_edge) { next_edge = e; break; }
-      if (next_edge < 0) break;
-      out.push_back(next_edge);
-      walked += length(next_edge);
-      cur = other(next_edge, cur);
-      prev_edge = next_edge;
-      if (degree(cur) != 2) break;
+  // The chain from end v through vertices of degree 2: its edges, its inner vertices, the vertex
+  // where it stops (degree other than 2, or back at v) and its length; the walk also stops once
+  // it is longer than `reach`.
+  struct Walk {
+    std::vector<int> edges, inner;
+    int end = -1, last_edge = -1;
+    double length = 0;
+  };
+  Walk walk_from(int v, double reach = std::numeric_limits<double>::infinity()) const {
+    Walk w;
+    w.end = v;
+    while (w.length <= reach) {
+      int next = -1;
+      for (int e : inc_[w.end])
+        if (e != w.last_edge) { next = e; break; }
+      if (next < 0) break;
+      w.edges.push_back(next);
+      w.length += length(next);
+      w.end = other(next, w.end);
+      w.last_edge = next;
+      if (degree(w.end) != 2 || w.end == v) break;
+      w.inner.push_back(w.end);
     }
-    return out;
+    return w;
   }
 
   // Splits edge e at parameter t by vertex v (already at the split point): e keeps (a, v), a new
@@ -184,7 +191,7 @@ size_t Graph::snap_ends() {
     if (len <= 0) continue;
     const Vec2 dir{(pv.x - pu.x) / len, (pv.y - pu.y) / len};
     const double reach_max = o_.snap * std::max(width(ev), max_width_);
-    const std::vector<int> own = chain_from(v, 3 * reach_max);
+    const std::vector<int> own = walk_from(v, 3 * reach_max).edges;
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity(), best_t = 0;
     Vec2 best_p;
@@ -298,21 +305,12 @@ size_t Graph::prune_spurs() {
     const int v = static_cast<int>(vi);
     if (degree(v) != 1) continue;
     // Walk to the first vertex that is not of degree 2.
-    std::vector<int> chain, verts{v};
-    int cur = v, prev = -1;
-    double len = 0;
-    while (true) {
-      int next = -1;
-      for (int e : inc_[cur])
-        if (e != prev) { next = e; break; }
-      if (next < 0) break;
-      chain.push_back(next);
-      len += length(next);
-      cur = other(next, cur);
-      prev = next;
-      if (degree(cur) != 2 || cur == v) break;
-      verts.push_back(cur);
-    }
+    const Walk walk = walk_from(v);
+    const std::vector<int>& chain = walk.edges;
+    const int cur = walk.end, prev = walk.last_edge;
+    const double len = walk.length;
+    std::vector<int> verts = walk.inner;
+    verts.push_back(v);
     if (degree(cur) < 3) continue;
     double w = 0, density = 0, mass = 0;
     for (int f : inc_[cur])
