@@ -65,11 +65,10 @@ cv::Mat as_mat(const InkMask& m) {
   return cv::Mat(m.height, m.width, CV_8U, const_cast<uint8_t*>(m.ink.data()));
 }
 
-// Distance from every pixel to the nearest ink pixel of `m` (infinite when it has none).
+// Distance from every pixel to the nearest ink pixel of `m`, which has some.
 cv::Mat distance_to_ink(const InkMask& m) {
-  cv::Mat background = as_mat(m) == 0;  // 255 off the ink: distanceTransform measures to the zeros
+  const cv::Mat background = as_mat(m) == 0;  // 255 off the ink: distanceTransform measures to the zeros
   cv::Mat dist;
-  if (m.count() == 0) return cv::Mat(m.height, m.width, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   cv::distanceTransform(background, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   return dist;
 }

@@ -149,14 +149,13 @@ float bilinear(const cv::Mat& m, float x, float y) {
 // The local stroke width at every kept pixel, and optionally the pixel's mass moved onto the
 // stroke's medial ridge ("ink has width": the engine then sees the centerline's measure).
 //
-// D is the distance transform of the kept ink. Ridge pixels are local maxima of D across the
+// D (`dist`) is the distance transform of the kept ink. Ridge pixels are local maxima of D across the
 // stroke (along the gradient of D). Each ink pixel p has a nearest ridge pixel s; the stroke there
 // is 2 D(s) - 1 pixels wide (distances run between pixel centres), and p lies D(s) - D(p) from the
 // ridge along the gradient of D, which is where contraction moves it (keeping its sub-pixel
 // position across the stroke). Points are in row-major order of the kept pixels.
-void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, std::vector<WeightedPoint>& pts) {
-  cv::Mat dist;
-  cv::distanceTransform(kept, dist, cv::DIST_L2, cv::DIST_MASK_5);
+void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& dist, double unit_len, bool contract,
+                          std::vector<WeightedPoint>& pts) {
   const int rows = kept.rows, cols = kept.cols;
   auto D = [&](int y, int x) { return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.f : dist.at<float>(y, x); };
   cv::Mat not_ridge(rows, cols, CV_8U, cv::Scalar(255));
@@ -242,10 +241,10 @@ void assign_stroke_widths(const cv::Mat& kept, double unit_len, bool contract, s
 
 // Share of the kept pixels that lie in specks: connected blobs whose area is at most twice the
 // square of their width (twice their largest inscribed radius), i.e. no longer than two widths.
-double speck_fraction(const cv::Mat& kept) {
-  cv::Mat labels, stats, centroids, dist;
+// `dist` is the distance transform of the kept ink.
+double speck_fraction(const cv::Mat& kept, const cv::Mat& dist) {
+  cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(kept, labels, stats, centroids, 8, CV_32S);
-  cv::distanceTransform(kept, dist, cv::DIST_L2, 3);
   std::vector<float> radius(n, 0);
   for (int y = 0; y < kept.rows; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -420,8 +419,10 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   });
   out.kept_pixels = pts.size();
   if (!kept.empty() && !pts.empty()) {
-    out.speck_fraction = speck_fraction(kept);
-    assign_stroke_widths(kept, unit_len, opt.contract, pts);
+    cv::Mat dist;
+    cv::distanceTransform(kept, dist, cv::DIST_L2, cv::DIST_MASK_5);
+    out.speck_fraction = speck_fraction(kept, dist);
+    assign_stroke_widths(kept, dist, unit_len, opt.contract, pts);
   }
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
