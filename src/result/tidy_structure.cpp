@@ -24,6 +24,12 @@ constexpr double kFaint = 0.25;     // a branch with under this share of its str
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
 
+// Do two segments that share an end point meet along a stretch, not only at a point?
+bool overlap(const KSegment& s, const KSegment& t) {
+  const auto hit = CGAL::intersection(s, t);
+  return hit && boost::get<KSegment>(&*hit);
+}
+
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 // The point of segment (a, b) nearest to p, and its parameter in [0, 1].
@@ -112,8 +118,7 @@ private:
         continue;
       }
       // Sharing a vertex: they may only touch there (no overlap along a line).
-      const auto hit = CGAL::intersection(s, t);
-      if (hit && boost::get<KSegment>(&*hit)) return true;
+      if (overlap(s, t)) return true;
     }
     return false;
   }
@@ -274,10 +279,8 @@ size_t Graph::merge_junctions() {
       // The moved edges among themselves share only the merged vertex; check them pairwise.
       for (size_t i = 0; i < moved.size() && !blocked; ++i)
         for (size_t j = i + 1; j < moved.size() && !blocked; ++j) {
-          const KSegment s(KPoint(m.x, m.y), KPoint(pos(ends[i]).x, pos(ends[i]).y));
-          const KSegment t(KPoint(m.x, m.y), KPoint(pos(ends[j]).x, pos(ends[j]).y));
-          const auto hit = CGAL::intersection(s, t);
-          blocked = hit && boost::get<KSegment>(&*hit);
+          blocked = overlap(KSegment(KPoint(m.x, m.y), KPoint(pos(ends[i]).x, pos(ends[i]).y)),
+                            KSegment(KPoint(m.x, m.y), KPoint(pos(ends[j]).x, pos(ends[j]).y)));
         }
       if (blocked) continue;
       kill_edge(e, a);
