@@ -3,6 +3,8 @@
 // transport cost of the image's points onto the drawn lines. Can run otvec and potrace itself.
 #include "compare_command.h"
 
+#include "cli_common.h"
+
 #include "otvec/drawing_cost.h"
 #include "otvec/errors.h"
 #include "otvec/ink_compare.h"
@@ -37,7 +39,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum Exit { kOk = 0, kUsage = 1, kBadInput = 2, kOutput = 3 };
+using namespace otvec_cli;
 
 struct Options {
   std::string image;
@@ -68,27 +70,10 @@ struct Row {
   otvec::InkMask rendered;
 };
 
-struct Failure {
-  int code;
-  std::string message;
-};
-
 otvec::RasterOptions front_end(const Options& o) {
   otvec::RasterOptions r;
   r.mode = o.mode == "gradient" ? otvec::RasterMode::Gradient : otvec::RasterMode::Gray;
-  if (o.invert) r.polarity = otvec::Polarity::LightInk;
-  if (o.no_invert) r.polarity = otvec::Polarity::DarkInk;
-  if (o.threshold == "otsu") {
-    r.threshold_kind = otvec::ThresholdKind::Otsu;
-  } else if (o.threshold == "none") {
-    r.threshold_kind = otvec::ThresholdKind::None;
-  } else {
-    char* end = nullptr;
-    r.threshold = std::strtod(o.threshold.c_str(), &end);
-    if (end == o.threshold.c_str() || *end || !(r.threshold >= 0 && r.threshold <= 1))
-      throw Failure{kUsage, "--threshold '" + o.threshold + "': expected a number in [0, 1], otsu or none"};
-    r.threshold_kind = otvec::ThresholdKind::Value;
-  }
+  otvec_cli::set_polarity_and_threshold(o.invert, o.no_invert, o.threshold, r);
   r.blur = o.blur;
   r.background_radius = o.flatten;
   return r;

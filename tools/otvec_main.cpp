@@ -2,6 +2,7 @@
 // input -> points -> reconstruction -> exporters for each input, and reports.
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input, 3 output failure.
+#include "cli_common.h"
 #include "compare_command.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
@@ -39,7 +40,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-enum Exit { kOk = 0, kUsage = 1, kBadInput = 2, kOutput = 3 };
+using namespace otvec_cli;
 
 // Peak memory of the engine per input point, measured by otvec-bench (339 MB at 10^6 points),
 // rounded up.
@@ -94,12 +95,6 @@ struct Settings {
   int jobs = 0;
 };
 
-// An error that already knows its exit code and message.
-struct Failure {
-  int code;
-  std::string message;
-};
-
 std::mutex g_err_mutex;
 void say(const std::string& s) {
   std::lock_guard<std::mutex> lock(g_err_mutex);
@@ -126,23 +121,7 @@ otvec::PixelRect parse_crop(const std::string& s) {
 otvec::RasterOptions raster_options(const Settings& s) {
   otvec::RasterOptions o;
   o.mode = s.mode == "gradient" ? otvec::RasterMode::Gradient : otvec::RasterMode::Gray;
-  if (s.invert) o.polarity = otvec::Polarity::LightInk;
-  if (s.no_invert) o.polarity = otvec::Polarity::DarkInk;
-  if (s.threshold == "otsu") {
-    o.threshold_kind = otvec::ThresholdKind::Otsu;
-  } else if (s.threshold == "none") {
-    o.threshold_kind = otvec::ThresholdKind::None;
-  } else {
-    o.threshold_kind = otvec::ThresholdKind::Value;
-    try {
-      size_t used = 0;
-      o.threshold = std::stod(s.threshold, &used);
-      if (used != s.threshold.size()) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw Failure{kUsage, "--threshold '" + s.threshold + "': expected a number in [0, 1], otsu or none"};
-    }
-    if (!(o.threshold >= 0 && o.threshold <= 1)) throw Failure{kUsage, "--threshold must be in [0, 1]"};
-  }
+  otvec_cli::set_polarity_and_threshold(s.invert, s.no_invert, s.threshold, o);
   o.binary = s.binary;
   o.blur = s.blur;
   o.scharr = s.scharr;
@@ -159,7 +138,7 @@ otvec::RasterOptions raster_options(const Settings& s) {
 
 // The default tolerance for an image, in pixels: 1 px, and 0.6 px on speckled pages (over 8% of
 // the ink in specks), where a tighter fit keeps specks from being drawn into the lines. Measured
-// on the samples: speck fractions 0.16 and 0.39 on the two speckled scans, at most 0.03 on the
+// on the samples: speck fractions 0.16 and 0.41 on the two speckled scans, at most 0.03 on the
 // others; at 0.6 px their F1 rises from 0.94 and 0.86 to 0.97 and 0.97, while the clean pages
 // keep 1 px, their best.
 double image_tolerance(double speck_fraction) { return speck_fraction > 0.08 ? 0.6 : 1.0; }
