@@ -233,12 +233,19 @@ TEST(Reconstruct, DegenerateInputs) {
   // Fewer points than the target: nothing to collapse.
   const ReconstructResult few = reconstruct({{0, 0, 1}, {1, 0, 1}}, target(10));
   EXPECT_EQ(few.result.vertices.size(), 2u);
-  // All points on one line: a segment.
+  // All points on one line: a segment from end to end, carrying the points (those exactly at
+  // its ends may go to its end vertices instead, at the same cost), at the cost of the optimal
+  // plan: every point on the segment's uniform measure.
   std::vector<WeightedPoint> line;
   for (int i = 0; i <= 100; ++i) line.push_back({i * 0.1, 0, 1});
   ReconstructOptions o = target(2);
   o.validate = true;
   const ReconstructResult seg = reconstruct(line, o);
   ASSERT_EQ(seg.result.edges.size(), 1u);
-  EXPECT_NEAR(seg.result.edges[0].mass, 101, 1e-9);
+  ASSERT_EQ(seg.result.vertices.size(), 2u);
+  EXPECT_GE(seg.result.edges[0].mass, 99 - 1e-9);
+  EXPECT_NEAR(seg.result.edges[0].mass + seg.result.vertex_mass[0] + seg.result.vertex_mass[1], 101, 1e-9);
+  std::vector<Atom1d> atoms;
+  for (const WeightedPoint& p : line) atoms.push_back({p.x - 5, 1});
+  EXPECT_NEAR(seg.result.cost, std::sqrt(uniform_transport_1d(atoms, 10)), 1e-9);
 }

@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
   int reps = 3;
   size_t target = 200, sample = 15, cgal_max_points = 20000;
   double cgal_max_seconds = 120, otvec_max_seconds = 600;
-  bool exhaustive = false, page = false;
+  bool exhaustive = false, page = false, all_points = false;
   std::string json_path;
   uint64_t seed = 1;
   app.add_option("--sizes", sizes, "input sizes (points)")->delimiter(',');
@@ -249,6 +249,7 @@ int main(int argc, char** argv) {
   app.add_option("--cgal-max-points", cgal_max_points, "skip CGAL above this many points");
   app.add_option("--cgal-max-seconds", cgal_max_seconds, "give up a CGAL run after this long");
   app.add_option("--otvec-max-seconds", otvec_max_seconds, "give up an otvec run after this long");
+  app.add_flag("--all-points", all_points, "otvec builds its first triangulation from all points (no automatic subset, Sec. 3.6.1)");
   app.add_flag("--page", page, "also time a 4000 x 3000 line-art page end to end (PNG to SVG)");
   app.add_option("--json", json_path, "also write the rows as JSON");
   app.add_option("--seed", seed, "seed of the generated inputs");
@@ -269,6 +270,7 @@ int main(int argc, char** argv) {
       o.target_vertices = target;
       o.sample_size = sample;
       o.seed = seed;
+      if (all_points) o.init_per_vertex = 0;
       const bool with_cgal = pts.size() <= cgal_max_points;
       std::vector<double> ts, tc, cs, cc, ms, mc;
       size_t edges = 0, cgal_vertices = 0;

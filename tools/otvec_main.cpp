@@ -329,6 +329,8 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
                   {"total", secs(t0, t3)}};
   j["engine"] = s.engine;
   j["collapses"] = res.stats.collapses;
+  j["initial_vertices"] = res.stats.initial_vertices;
+  j["exhaustive_from"] = res.stats.exhaustive_from;
   j["flips"] = res.stats.flips;
   j["relocations"] = res.stats.relocations;
   j["blocked_collapses"] = res.stats.blocked;

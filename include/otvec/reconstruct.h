@@ -31,7 +31,12 @@ struct ReconstructOptions {
   size_t relocation_steps = 100;   //!< relocate vertices during the last this-many collapses (Sec. 3.6.3)
   bool relocate_every_step = false;//!< relocate after every collapse
   size_t final_relocation_rounds = 5; //!< rounds of relocation of every vertex once simplification ends
-  size_t init_points = 0;          //!< build T0 from a random subset of this many points (Sec. 3.6.1); 0: all
+  //! Build T0 from a random subset of this many points (Sec. 3.6.1). 0: automatic, that is all
+  //! points, unless a vertex target is set and the input has more than init_per_vertex times
+  //! the largest vertex count asked for (and more than init_min points): then that many.
+  size_t init_points = 0;
+  size_t init_per_vertex = 20;     //!< automatic T0: this many points per vertex asked for; 0: always all points
+  size_t init_min = 20000;         //!< automatic T0: never fewer points than this
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
   double component_relevance = 0;  //!< drop connected groups of edges none of which reaches this relevance; 0: keep
   WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band
@@ -88,6 +93,7 @@ struct ReconstructStats {
   size_t input_points = 0;       //!< points given
   size_t distinct_points = 0;    //!< after merging coincident points
   size_t initial_vertices = 0;   //!< vertices of T0 (pins not counted)
+  bool initial_subset = false;   //!< T0 was built from a random subset of the points
   size_t collapses = 0;          //!< half-edge collapses done
   size_t flips = 0;              //!< edge flips done to make collapses possible (Sec. 3.3.1)
   size_t relocations = 0;        //!< vertex moves accepted (Sec. 3.4)

@@ -17,6 +17,9 @@
 
 #include "otvec/errors.h"
 
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/hilbert_sort.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,6 +37,10 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Multiple choice gives way to the exhaustive queue when fewer than this share of its recent
+// rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
+constexpr double kMinSuccessRate = 0.15;
+constexpr double kRateWindow = 0.02;
 
 // Squared distance from (px, py) to the segment (a, b).
 double segment_distance2(double px, double py, const Point& a, const Point& b) {
@@ -97,6 +104,21 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     }
     total_mass_ += p.mass;
   }
+  // Keep the samples in Hilbert order: the points of one edge then sit close in memory, and
+  // the walks over an edge's list of points hit the cache.
+  {
+    std::vector<Point> where;
+    where.reserve(samples_.size());
+    for (const Sample& s : samples_) where.emplace_back(s.x, s.y);
+    std::vector<std::size_t> idx(samples_.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
+    CGAL::hilbert_sort(idx.begin(), idx.end(), Traits(CGAL::make_property_map(where)), CGAL::Hilbert_sort_median_policy());
+    std::vector<Sample> sorted;
+    sorted.reserve(samples_.size());
+    for (std::size_t i : idx) sorted.push_back(samples_[i]);
+    samples_.swap(sorted);
+  }
   stats_.input_points = points.size();
   stats_.distinct_points = samples_.size();
 }
@@ -132,6 +154,17 @@ void Engine::assign_to_record(int s, int r) {
 
 // --- Set-up (Sec. 3.2 and 3.6.1) ------------------------------------------------------------
 
+// How many points make T0: those asked for, or all, or for a vertex target on a large input a
+// multiple of the largest vertex count asked for (Sec. 3.6.1: relocation makes up for it).
+size_t Engine::initial_point_count() const {
+  const size_t n = samples_.size();
+  if (opt_.init_points > 0) return std::min(opt_.init_points, n);
+  if (opt_.target_vertices == 0 || opt_.init_per_vertex == 0) return n;
+  size_t largest = opt_.target_vertices;
+  for (size_t level : opt_.levels) largest = std::max(largest, level);
+  return std::min(n, std::max(opt_.init_min, opt_.init_per_vertex * largest));
+}
+
 void Engine::build_initial_triangulation() {
   const size_t n = samples_.size();
   double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
@@ -147,13 +180,15 @@ void Engine::build_initial_triangulation() {
   // The points of T0: all of them, or a seeded random subset (Sec. 3.6.1).
   std::vector<int> chosen(n);
   std::iota(chosen.begin(), chosen.end(), 0);
-  bool subset = opt_.init_points > 0 && opt_.init_points < n;
+  const size_t init = initial_point_count();
+  stats_.initial_subset = init < n;
+  const bool subset = init < n;
   if (subset) {
-    for (size_t i = 0; i < opt_.init_points; ++i) {
+    for (size_t i = 0; i < init; ++i) {
       std::uniform_int_distribution<size_t> pick(i, n - 1);
       std::swap(chosen[i], chosen[pick(rng_)]);
     }
-    chosen.resize(opt_.init_points);
+    chosen.resize(init);
     std::sort(chosen.begin(), chosen.end());
   }
   std::vector<std::pair<Point, int>> sites;
@@ -299,7 +334,7 @@ double Engine::evaluate_region(bool& within_tolerance) {
       segments_.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
   }
-  for (RegionEdge& e : region_) e.count = 0;
+  for (RegionEdge& e : region_) { e.count = 0; e.mass = 0; e.bound = 0; }
   for (int k = 0; k < ns; ++k) {
     const Sample& s = samples_[collected_[k]];
     int best = -1;
@@ -315,7 +350,21 @@ double Engine::evaluate_region(bool& within_tolerance) {
       }
     }
     assign_[k] = best;
-    region_[best].count++;
+    RegionEdge& e = region_[best];
+    e.count++;
+    e.mass += s.m;
+    e.bound += s.m * best_d;
+  }
+  const double tn2 = opt_.tolerance * opt_.tolerance, tt2 = opt_.tangential_tolerance * opt_.tangential_tolerance;
+  // Without bands, an edge's normal cost is its points' squared distances to the segment, and
+  // sending them to the endpoints costs no less: a region that breaks the normal tolerance is
+  // known before any edge is planned.
+  if (tn2 > 0 && opt_.width_model == WidthModel::None) {
+    for (const RegionEdge& e : region_)
+      if (e.count > 0 && e.bound > tn2 * e.mass) {
+        within_tolerance = false;
+        return kInf;
+      }
   }
   int first = 0;
   for (RegionEdge& e : region_) { e.first = first; first += e.count; e.count = 0; }
@@ -326,7 +375,6 @@ double Engine::evaluate_region(bool& within_tolerance) {
   }
   double total = 0;
   within_tolerance = true;
-  const double tn2 = opt_.tolerance * opt_.tolerance, tt2 = opt_.tangential_tolerance * opt_.tangential_tolerance;
   for (RegionEdge& e : region_) {
     e.plan = plan_edge(e.a, e.b, bucket_.data() + e.first, e.count);
     total += e.plan.cost();
@@ -599,9 +647,13 @@ bool Engine::pick_random(int& src, int& dst) {
 
 // Re-evaluates the best collapse out of v for the exhaustive queue.
 // Marks v for evaluation again: now, or lazily when it reaches the top of the queue.
+// A vertex that had no possible collapse goes in at the top, so that it is evaluated before the
+// next collapse but once however often it was touched meanwhile.
 void Engine::touch(int v) {
-  if (opt_.lazy_updates && heap_.contains(v)) dirty_[v] = 1;
-  else update_vertex(v);
+  if (!opt_.lazy_updates) return update_vertex(v);
+  if (is_pin(v) || !alive_[v]) return;
+  if (!heap_.contains(v)) heap_.set(v, -kInf);
+  dirty_[v] = 1;
 }
 
 void Engine::update_vertex(int v) {
@@ -694,7 +746,9 @@ ReconstructResult Engine::run() {
   };
   take_levels();
   if (opt_.sample_size == 0 || (target_ > 0 && dense_.size() <= 5 * target_)) switch_to_exhaustive();
-  int failed_rounds = 0;
+  // The share of multiple-choice rounds that find a collapse, as a moving average: once it is
+  // low, random picks waste their simulations and the exhaustive queue takes over.
+  double success_rate = 1;
   size_t next_report = 0;
   std::vector<int> ring_ids, todo;
   while (dense_.size() > stop_at) {
@@ -708,10 +762,11 @@ ReconstructResult Engine::run() {
         if (simulate_collapse(u, w, delta) && delta < best) { best = delta; src = u; dst = w; }
       }
       if (src < 0) {
-        if (++failed_rounds >= 4) switch_to_exhaustive();
+        success_rate *= 1 - kRateWindow;
+        if (success_rate < kMinSuccessRate) switch_to_exhaustive();
         continue;
       }
-      failed_rounds = 0;
+      success_rate = (1 - kRateWindow) * success_rate + kRateWindow;
     } else {
       // Lazy updates: a vertex whose neighbourhood changed is evaluated again only when it
       // reaches the top (its old key standing in meanwhile).

@@ -38,6 +38,8 @@ struct RegionEdge {
   int record;      // existing record, or -1 for a new edge
   int first = 0;   // its samples: bucket_[first, first + count)
   int count = 0;
+  double mass = 0;   // of those samples
+  double bound = 0;  // sum of mass times squared distance to the segment
   EdgePlan plan = {};
 };
 
@@ -48,6 +50,7 @@ public:
 
 private:
   // --- set-up (Sec. 3.2, 3.6.1)
+  size_t initial_point_count() const;
   void build_initial_triangulation();
   int new_record(int a, int b);
   void free_record(int r);
