@@ -216,6 +216,58 @@ TEST(Reconstruct, InitPointsKeepsAllMass) {
   EXPECT_LT(worst_corner_error(res.result, star_corners(5, 10, 4, {0, 0})), 1.0);
 }
 
+// For a vertex target on an input much larger than it, T0 is a random subset (Sec. 3.6.1) of
+// init_per_vertex points per vertex asked for, at least init_min; every point keeps its mass.
+TEST(Reconstruct, AutomaticSubsetForLargeInputs) {
+  auto points = sample_polyline(star_corners(5, 10, 4, {0, 0}), true, 5000);
+  add_noise(points, 0.1, 11);
+  ReconstructOptions o = target(10);
+  o.init_min = 1000;
+  const ReconstructResult res = reconstruct(points, o);
+  EXPECT_TRUE(res.stats.initial_subset);
+  EXPECT_EQ(res.stats.initial_vertices, 1000u);
+  EXPECT_NEAR(result_mass(res.result), 5000.0, 1e-9 * 5000);
+  EXPECT_LT(worst_corner_error(res.result, star_corners(5, 10, 4, {0, 0})), 1.0);
+  o.levels = {80};  // a finer level asked for: 20 x 80 points
+  EXPECT_EQ(reconstruct(points, o).stats.initial_vertices, 1600u);
+  o.init_per_vertex = 0;  // off: all points
+  const ReconstructResult all = reconstruct(points, o);
+  EXPECT_FALSE(all.stats.initial_subset);
+  EXPECT_EQ(all.stats.initial_vertices, all.stats.distinct_points);
+  // Without a vertex target (a tolerance), all points.
+  ReconstructOptions t;
+  t.tolerance = 0.3;
+  t.init_min = 1000;
+  EXPECT_FALSE(reconstruct(points, t).stats.initial_subset);
+}
+
+// Simulations run on several threads, and the result is the same for any thread count, in both
+// queues and with a tolerance.
+TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
+  auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 6000);
+  add_noise(points, 0.2, 13);
+  for (int mode = 0; mode < 2; ++mode) {
+    ReconstructOptions o = target(mode == 0 ? 40 : 0, 7);
+    if (mode == 1) o.tolerance = 0.25;
+    std::vector<ReconstructResult> runs;
+    for (unsigned t : {1u, 2u, 3u}) {
+      o.threads = t;
+      runs.push_back(reconstruct(points, o));
+    }
+    for (size_t k = 1; k < runs.size(); ++k) {
+      const Reconstruction &a = runs[0].result, &b = runs[k].result;
+      ASSERT_EQ(a.vertices.size(), b.vertices.size());
+      for (size_t i = 0; i < a.vertices.size(); ++i) {
+        EXPECT_EQ(a.vertices[i].x, b.vertices[i].x);
+        EXPECT_EQ(a.vertices[i].y, b.vertices[i].y);
+      }
+      EXPECT_EQ(a.edges.size(), b.edges.size());
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(runs[0].stats.simulations, runs[k].stats.simulations);
+    }
+  }
+}
+
 // Degenerate inputs have a defined outcome.
 TEST(Reconstruct, DegenerateInputs) {
   EXPECT_THROW(reconstruct({}, target(3)), InvalidInput);

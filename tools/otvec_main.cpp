@@ -93,6 +93,7 @@ struct Settings {
   bool quiet = false;
   bool verbose = false;
   int jobs = 0;
+  unsigned threads = 0;
 };
 
 std::mutex g_err_mutex;
@@ -222,6 +223,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   eo.sample_size = s.sample;
   eo.init_points = s.init_points;
   eo.seed = s.seed;
+  eo.threads = s.threads;
   eo.keep_triangulation = s.debug_layer;
   double diag = 0;
   {
@@ -386,7 +388,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->group(eng);
   app.add_option("--relocation", s.relocation, "relocate vertices during the last N collapses")->capture_default_str()->group(eng);
   app.add_option("--sample", s.sample, "multiple-choice sample size (0: exhaustive queue)")->capture_default_str()->group(eng);
-  app.add_option("--init-points", s.init_points, "build the first triangulation from N random points (all points keep their mass)")->group(eng);
+  app.add_option("--init-points", s.init_points, "build the first triangulation from N random points, all keeping their mass (default: all points; with -n on a large input, 20 per vertex, at least 20,000)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
   app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "
                                                                  "reaches relevance R (specks chained by short edges; default 200 for images, 0 for point sets)")->group(eng);
@@ -433,6 +435,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", s.quiet, "no progress");
   app.add_flag("-v,--verbose", s.verbose, "details on stderr");
   app.add_option("-j,--jobs", s.jobs, "process N inputs in parallel (default: the number of cores)");
+  app.add_option("--threads", s.threads, "threads per input for the engine (default: the cores left to each job); the result does not depend on it");
 
   try {
     app.parse(argc, argv);
@@ -494,6 +497,7 @@ int main(int argc, char** argv) {
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const size_t workers = std::min(jobs.size(), static_cast<size_t>(s.jobs > 0 ? s.jobs : static_cast<int>(cores)));
+  if (s.threads == 0) s.threads = std::max<unsigned>(1, cores / static_cast<unsigned>(std::max<size_t>(1, workers)));
   const bool tty = isatty(2) && !s.quiet;
   std::vector<nlohmann::ordered_json> stats(jobs.size());
   std::vector<int> codes(jobs.size(), kOk);

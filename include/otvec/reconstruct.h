@@ -43,6 +43,7 @@ struct ReconstructOptions {
   double max_width = 0;            //!< WidthModel::Free: the largest width of an edge's measure
   double width_slack = 0.25;       //!< WidthModel::Prior: an edge's width stays in [(1 - s) w, (1 + s) w]
   uint64_t seed = 1;               //!< seed of every random choice
+  unsigned threads = 0;            //!< threads simulating candidate collapses (same result for any count); 0: the cores, at most 8
   bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
   //! Called now and then with (collapses done, collapses expected); may be empty.

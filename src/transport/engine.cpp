@@ -26,6 +26,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 namespace otvec::detail {
 
@@ -41,6 +42,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
 constexpr double kRateWindow = 0.02;
+// Simulations run on several threads once a star holds about this many points, on inputs of at
+// least kParallelMinPoints (below, a thread's wake-up costs more than the work it takes over).
+constexpr double kParallelStarPoints = 32;
+constexpr size_t kParallelMinPoints = 5000;
 
 // Squared distance from (px, py) to the segment (a, b).
 double segment_distance2(double px, double py, const Point& a, const Point& b) {
@@ -72,6 +77,10 @@ double blocking_distance(const Point& src, const Point& dst, const Point& a, con
 
 Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOptions& options)
     : opt_(options), rng_(options.seed) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = static_cast<int>(opt_.threads > 0 ? opt_.threads : std::min(cores, 8u));
+  ws_.resize(threads);
+  parallel_.start(threads);
   input_points_ = points.size();
   if (points.empty()) throw InvalidInput("reconstruct: the point set is empty");
   if (opt_.target_vertices == 0 && !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0))
@@ -266,12 +275,12 @@ void Engine::build_initial_triangulation() {
 
 // --- Costs (Sec. 2.3-2.4) --------------------------------------------------------------------
 
-EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
+EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
   const Point pa = pos(a), pb = pos(b);
   const bool a_ok = !is_pin(a), b_ok = !is_pin(b);
-  if (static_cast<int>(edge_samples_.size()) < n) {
-    edge_samples_.resize(2 * n);
-    atoms_.resize(2 * n);
+  if (static_cast<int>(w.edge_samples.size()) < n) {
+    w.edge_samples.resize(2 * n);
+    w.atoms.resize(2 * n);
   }
   const Vec2 va{pa.x(), pa.y()}, vb{pb.x(), pb.y()};
   double endpoint = 0, mass = 0, wm = 0;
@@ -282,7 +291,7 @@ EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
     const double da = a_ok ? distance2(s.x, s.y, pa) : kInf;
     const double db = b_ok ? distance2(s.x, s.y, pb) : kInf;
     endpoint += s.m * std::min(da, db);
-    if (a_ok && b_ok) edge_samples_[k] = project_onto_edge(va, vb, WeightedPoint{s.x, s.y, s.m});
+    if (a_ok && b_ok) w.edge_samples[k] = project_onto_edge(va, vb, WeightedPoint{s.x, s.y, s.m});
   }
   if (!(a_ok && b_ok)) {
     EdgePlan plan;
@@ -299,47 +308,48 @@ EdgePlan Engine::plan_edge(int a, int b, const int* list, int n) {
   if (opt_.width_model == WidthModel::Free) widths = {0, opt_.max_width};
   if (opt_.width_model == WidthModel::Prior && ink_width > 0)
     widths = {(1 - opt_.width_slack) * ink_width, (1 + opt_.width_slack) * ink_width};
-  EdgeCost cost = edge_cost(std::span<EdgeSample>(edge_samples_.data(), n), len, widths,
-                            std::span<Atom1d>(atoms_.data(), n));
+  EdgeCost cost = edge_cost(std::span<EdgeSample>(w.edge_samples.data(), n), len, widths,
+                            std::span<Atom1d>(w.atoms.data(), n));
   cost.ink_width = ink_width;
   return choose_edge_or_endpoints(cost, endpoint);
 }
 
 void Engine::refresh_record(int r) {
+  Workspace& w = ws_[0];
   EdgeRecord& rec = records_[r];
   if (!rec.used) return;
-  collected_.clear();
-  for (int s = rec.head; s >= 0; s = samples_[s].next) collected_.push_back(s);
-  const EdgePlan plan = plan_edge(rec.a, rec.b, collected_.data(), static_cast<int>(collected_.size()));
+  w.collected.clear();
+  for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
+  const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size()));
   rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
 }
 
-// Assigns every collected sample to its nearest edge of region_ (Sec. 2.4, first step), then
+// Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
 // chooses each edge's plan (second step). Returns the squared cost of the region.
-double Engine::evaluate_region(bool& within_tolerance) {
-  const int ne = static_cast<int>(region_.size());
-  const int ns = static_cast<int>(collected_.size());
-  assign_.resize(ns);
+double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
+  const int ne = static_cast<int>(w.region.size());
+  const int ns = static_cast<int>(w.collected.size());
+  w.assign.resize(ns);
   // The candidate segments, precomputed; edges between two pins take no points, and edges with
   // a pin come after the others so that ties (a point on a vertex) go to an edge carrying mass.
-  segments_.clear();
+  w.segments.clear();
   for (int pass = 0; pass < 2; ++pass) {
     for (int e = 0; e < ne; ++e) {
-      RegionEdge& re = region_[e];
+      RegionEdge& re = w.region[e];
       const bool pa = is_pin(re.a), pb = is_pin(re.b);
       if ((pa && pb) || (pass == 0) == (pa || pb)) continue;
       const Point a = pos(re.a), b = pos(re.b);
       const double ex = b.x() - a.x(), ey = b.y() - a.y(), len2 = ex * ex + ey * ey;
-      segments_.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
+      w.segments.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
   }
-  for (RegionEdge& e : region_) { e.count = 0; e.mass = 0; e.bound = 0; }
+  for (RegionEdge& e : w.region) { e.count = 0; e.mass = 0; e.bound = 0; }
   for (int k = 0; k < ns; ++k) {
-    const Sample& s = samples_[collected_[k]];
+    const Sample& s = samples_[w.collected[k]];
     int best = -1;
     double best_d = kInf;
-    for (const SegmentData& g : segments_) {
+    for (const Workspace::SegmentData& g : w.segments) {
       const double qx = s.x - g.ax, qy = s.y - g.ay;
       const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
       const double dx = qx - u * g.ex, dy = qy - u * g.ey;
@@ -349,8 +359,8 @@ double Engine::evaluate_region(bool& within_tolerance) {
         best = g.edge;
       }
     }
-    assign_[k] = best;
-    RegionEdge& e = region_[best];
+    w.assign[k] = best;
+    RegionEdge& e = w.region[best];
     e.count++;
     e.mass += s.m;
     e.bound += s.m * best_d;
@@ -360,23 +370,23 @@ double Engine::evaluate_region(bool& within_tolerance) {
   // sending them to the endpoints costs no less: a region that breaks the normal tolerance is
   // known before any edge is planned.
   if (tn2 > 0 && opt_.width_model == WidthModel::None) {
-    for (const RegionEdge& e : region_)
+    for (const RegionEdge& e : w.region)
       if (e.count > 0 && e.bound > tn2 * e.mass) {
         within_tolerance = false;
         return kInf;
       }
   }
   int first = 0;
-  for (RegionEdge& e : region_) { e.first = first; first += e.count; e.count = 0; }
-  bucket_.resize(ns);
+  for (RegionEdge& e : w.region) { e.first = first; first += e.count; e.count = 0; }
+  w.bucket.resize(ns);
   for (int k = 0; k < ns; ++k) {
-    RegionEdge& e = region_[assign_[k]];
-    bucket_[e.first + e.count++] = collected_[k];
+    RegionEdge& e = w.region[w.assign[k]];
+    w.bucket[e.first + e.count++] = w.collected[k];
   }
   double total = 0;
   within_tolerance = true;
-  for (RegionEdge& e : region_) {
-    e.plan = plan_edge(e.a, e.b, bucket_.data() + e.first, e.count);
+  for (RegionEdge& e : w.region) {
+    e.plan = plan_edge(w, e.a, e.b, w.bucket.data() + e.first, e.count);
     total += e.plan.cost();
     if (e.count == 0) continue;
     const double m = e.plan.edge.mass;
@@ -395,12 +405,12 @@ double Engine::evaluate_region(bool& within_tolerance) {
 }
 
 // Writes the evaluated region into the records (each region edge must have one by now).
-void Engine::commit_region() {
-  for (RegionEdge& e : region_) {
+void Engine::commit_region(Workspace& w) {
+  for (RegionEdge& e : w.region) {
     EdgeRecord& rec = records_[e.record];
     rec.head = -1;
     rec.count = 0;
-    for (int k = 0; k < e.count; ++k) assign_to_record(bucket_[e.first + k], e.record);
+    for (int k = 0; k < e.count; ++k) assign_to_record(w.bucket[e.first + k], e.record);
     rec.squared_cost = e.plan.cost();
     rec.solid = e.plan.solid;
   }
@@ -408,29 +418,29 @@ void Engine::commit_region() {
 
 // --- Collapse (Sec. 3.3 and 3.3.1) -------------------------------------------------------------
 
-// The flip procedure of Sec. 3.3.1 on the ring polygon of src (in poly_): while some ring edge
+// The flip procedure of Sec. 3.3.1 on the ring polygon of src (in w.poly): while some ring edge
 // blocks dst, remove the blocking edge farthest from dst (distance D) by flipping one of the
 // two spokes at its ends, the one whose new ring edge has the smaller D. Records the triangles
-// the flips leave outside the star in flips_. Returns false when no flip can unblock it.
-bool Engine::make_collapsible(int src, int dst) {
+// the flips leave outside the star in w.flips. Returns false when no flip can unblock it.
+bool Engine::make_collapsible(Workspace& w, int src, int dst) {
   const Point ps = pos(src), pd = pos(dst);
   for (;;) {
-    const int k = static_cast<int>(poly_.size());
-    blocking_.clear();
+    const int k = static_cast<int>(w.poly.size());
+    w.blocking.clear();
     for (int i = 0; i < k; ++i) {
-      const int a = poly_[i], b = poly_[(i + 1) % k];
+      const int a = w.poly[i], b = w.poly[(i + 1) % k];
       if (a == dst || b == dst) continue;
-      if (!is_ccw(pd, pos(a), pos(b))) blocking_.push_back({i, blocking_distance(ps, pd, pos(a), pos(b))});
+      if (!is_ccw(pd, pos(a), pos(b))) w.blocking.push_back({i, blocking_distance(ps, pd, pos(a), pos(b))});
     }
-    if (blocking_.empty()) return true;
+    if (w.blocking.empty()) return true;
     if (k <= 3) return false;
-    std::sort(blocking_.begin(), blocking_.end(), [](const Blocking& x, const Blocking& y) { return x.d > y.d; });
-    // Can the spoke (src, poly_[i]) be flipped? Its quadrilateral must be strictly convex.
+    std::sort(w.blocking.begin(), w.blocking.end(), [](const Workspace::Blocking& x, const Workspace::Blocking& y) { return x.d > y.d; });
+    // Can the spoke (src, w.poly[i]) be flipped? Its quadrilateral must be strictly convex.
     auto flippable = [&](int i) {
-      const int c = poly_[i];
+      const int c = w.poly[i];
       if (c == dst) return false;
-      const Point& p = pos(poly_[(i + k - 1) % k]);
-      const Point& n = pos(poly_[(i + 1) % k]);
+      const Point& p = pos(w.poly[(i + k - 1) % k]);
+      const Point& n = pos(w.poly[(i + 1) % k]);
       return is_ccw(p, pos(c), n) && is_ccw(ps, p, n);
     };
     // D of the ring edge (p, n) a flip would create (0 when it does not block).
@@ -439,103 +449,121 @@ bool Engine::make_collapsible(int src, int dst) {
       return blocking_distance(ps, pd, pos(p), pos(n));
     };
     int flip_at = -1;
-    for (const Blocking& bl : blocking_) {
+    for (const Workspace::Blocking& bl : w.blocking) {
       const int i = bl.index, j = (bl.index + 1) % k;
       double best = kInf;
       if (flippable(i)) {
-        const double d = chord_d(poly_[(i + k - 1) % k], poly_[j]);
+        const double d = chord_d(w.poly[(i + k - 1) % k], w.poly[j]);
         if (d < best) { best = d; flip_at = i; }
       }
       if (flippable(j)) {
-        const double d = chord_d(poly_[i], poly_[(j + 1) % k]);
+        const double d = chord_d(w.poly[i], w.poly[(j + 1) % k]);
         if (d < best) { best = d; flip_at = j; }
       }
       if (flip_at >= 0) break;
     }
     if (flip_at < 0) return false;
-    flips_.push_back({poly_[(flip_at + k - 1) % k], poly_[flip_at], poly_[(flip_at + 1) % k]});
-    poly_.erase(poly_.begin() + flip_at);
+    w.flips.push_back({w.poly[(flip_at + k - 1) % k], w.poly[flip_at], w.poly[(flip_at + 1) % k]});
+    w.poly.erase(w.poly.begin() + flip_at);
   }
 }
 
 // Simulates the collapse of src onto dst: fills the work area and gives delta, the change of
 // the squared total cost. Returns false when the collapse is not possible or not within tolerance.
-bool Engine::simulate_collapse(int src, int dst, double& delta) {
-  ++stats_.simulations;
-  collect_star(vh_[src], star_);
-  const int k = static_cast<int>(star_.ring.size());
-  poly_.resize(k);
+bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
+  ++w.simulations;
+  collect_star(vh_[src], w.star);
+  const int k = static_cast<int>(w.star.ring.size());
+  w.poly.resize(k);
   int j = -1;
   for (int i = 0; i < k; ++i) {
-    poly_[i] = star_.ring[i]->info();
-    if (poly_[i] == dst) j = i;
+    w.poly[i] = w.star.ring[i]->info();
+    if (w.poly[i] == dst) j = i;
   }
   if (j < 0) return false;
   // The points and the old cost of every edge of the star.
-  collected_.clear();
+  w.collected.clear();
   double old_cost = 0;
-  region_.clear();
+  w.region.clear();
   for (int i = 0; i < k; ++i) {
-    FaceHandle f = star_.faces[i];
-    const int c = star_.at[i];
+    FaceHandle f = w.star.faces[i];
+    const int c = w.star.at[i];
     for (int r : {f->info()[Triangulation::cw(c)], f->info()[c]}) {
       old_cost += records_[r].cost();
-      for (int s = records_[r].head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
     }
-    region_.push_back({poly_[i], poly_[(i + 1) % k], f->info()[c]});
+    w.region.push_back({w.poly[i], w.poly[(i + 1) % k], f->info()[c]});
   }
-  flips_.clear();
-  if (!make_collapsible(src, dst)) {
-    ++stats_.blocked;
+  w.flips.clear();
+  if (!make_collapsible(w, src, dst)) {
+    ++w.blocked;
     return false;
   }
   // The new triangles: those the flips left outside, then the fan from dst.
-  triangles_.clear();
-  for (const auto& t : flips_) {
-    triangles_.push_back({{vh_[t[0]], vh_[t[1]], vh_[t[2]]}});
-    region_.push_back({t[0], t[2], -1});  // the chord the flip created
+  w.triangles.clear();
+  for (const auto& t : w.flips) {
+    w.triangles.push_back({{vh_[t[0]], vh_[t[1]], vh_[t[2]]}});
+    w.region.push_back({t[0], t[2], -1});  // the chord the flip created
   }
-  const int m = static_cast<int>(poly_.size());
-  int jd = static_cast<int>(std::find(poly_.begin(), poly_.end(), dst) - poly_.begin());
+  const int m = static_cast<int>(w.poly.size());
+  int jd = static_cast<int>(std::find(w.poly.begin(), w.poly.end(), dst) - w.poly.begin());
   for (int i = 0; i < m; ++i) {
-    const int a = poly_[i], b = poly_[(i + 1) % m];
-    if (a != dst && b != dst) triangles_.push_back({{vh_[dst], vh_[a], vh_[b]}});
-    if (i != jd && i != (jd + 1) % m && i != (jd + m - 1) % m) region_.push_back({dst, a, -1});
+    const int a = w.poly[i], b = w.poly[(i + 1) % m];
+    if (a != dst && b != dst) w.triangles.push_back({{vh_[dst], vh_[a], vh_[b]}});
+    if (i != jd && i != (jd + 1) % m && i != (jd + m - 1) % m) w.region.push_back({dst, a, -1});
   }
   bool ok = true;
-  const double new_cost = evaluate_region(ok);
+  const double new_cost = evaluate_region(w, ok);
   if (!ok) {
-    ++stats_.tolerance_rejections;
+    ++w.tolerance_rejections;
     return false;
   }
   delta = new_cost - old_cost;
   return true;
 }
 
+// Simulates every collapse of candidates_, on several threads when stars hold enough points to
+// pay for it. The results do not depend on the thread count.
+void Engine::simulate_candidates() {
+  const int n = static_cast<int>(candidates_.size());
+  auto one = [this](int i, int t) {
+    Candidate& c = candidates_[i];
+    c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+  };
+  // About four edges' points are reassigned per simulation.
+  const double star_points = 4.0 * static_cast<double>(samples_.size()) / static_cast<double>(std::max<size_t>(1, dense_.size()));
+  if (parallel_.threads() > 1 && n > 1 && samples_.size() >= kParallelMinPoints && star_points >= kParallelStarPoints) {
+    parallel_.run(n, one);
+  } else {
+    for (int i = 0; i < n; ++i) one(i, 0);
+  }
+}
+
 bool Engine::apply_collapse(int src, int dst) {
   double delta;
-  if (!simulate_collapse(src, dst, delta)) return false;
+  Workspace& w = ws_[0];
+  if (!simulate_collapse(w, src, dst, delta)) return false;
   // Before the star goes: the vertices whose best collapse this may change (Fig. 3.4, right),
   // that is dst, the ring, and the vertices beyond the ring edges; and the old spokes' records.
   collect_affected(src);
   dead_records_.clear();
-  for (size_t i = 0; i < star_.faces.size(); ++i)
-    dead_records_.push_back(star_.faces[i]->info()[Triangulation::cw(star_.at[i])]);
+  for (size_t i = 0; i < w.star.faces.size(); ++i)
+    dead_records_.push_back(w.star.faces[i]->info()[Triangulation::cw(w.star.at[i])]);
   auto record_for = [&](VertexHandle a, VertexHandle b) {
     const int ia = a->info(), ib = b->info();
-    for (RegionEdge& e : region_)
+    for (RegionEdge& e : w.region)
       if ((e.a == ia && e.b == ib) || (e.a == ib && e.b == ia)) {
         if (e.record < 0) e.record = new_record(e.a, e.b);
         return e.record;
       }
     throw std::logic_error("otvec: apply_collapse: a new edge is missing from the region");
   };
-  replace_star(dt_.tds(), vh_[src], star_, triangles_, record_for);
+  replace_star(dt_.tds(), vh_[src], w.star, w.triangles, record_for);
   for (int r : dead_records_) free_record(r);
-  for (RegionEdge& e : region_)
+  for (RegionEdge& e : w.region)
     if (e.record < 0) throw std::logic_error("otvec: apply_collapse: a region edge is in no triangle");
-  commit_region();
-  stats_.flips += flips_.size();
+  commit_region(w);
+  stats_.flips += w.flips.size();
   ++stats_.collapses;
   alive_[src] = 0;
   vh_[src] = VertexHandle();
@@ -552,12 +580,13 @@ bool Engine::apply_collapse(int src, int dst) {
 
 // v* minimizing the normal cost of v's star under the current assignment (closed form of Sec. 3.4).
 bool Engine::optimal_position(int v, Vec2& out) {
+  const Workspace& w = ws_[0];
   const Point pv = pos(v);
   double nx = 0, ny = 0, den = 0;
-  for (size_t i = 0; i < star_.faces.size(); ++i) {
-    const int r = star_.faces[i]->info()[Triangulation::cw(star_.at[i])];  // spoke (v, ring[i])
+  for (size_t i = 0; i < w.star.faces.size(); ++i) {
+    const int r = w.star.faces[i]->info()[Triangulation::cw(w.star.at[i])];  // spoke (v, ring[i])
     const EdgeRecord& rec = records_[r];
-    const int b = star_.ring[i]->info();
+    const int b = w.star.ring[i]->info();
     const Point pb = pos(b);
     for (int s = rec.head; s >= 0; s = samples_[s].next) {
       const Sample& q = samples_[s];
@@ -588,24 +617,25 @@ bool Engine::optimal_position(int v, Vec2& out) {
 // the star's points afterwards (Sec. 3.4).
 bool Engine::relocate(int v) {
   if (is_pin(v) || !alive_[v]) return false;
-  collect_star(vh_[v], star_);
+  Workspace& w = ws_[0];
+  collect_star(vh_[v], w.star);
   Vec2 target;
   if (!optimal_position(v, target)) return false;
   const Point old = pos(v);
-  const int k = static_cast<int>(star_.ring.size());
-  collected_.clear();
-  region_.clear();
+  const int k = static_cast<int>(w.star.ring.size());
+  w.collected.clear();
+  w.region.clear();
   double old_cost = 0;
   for (int i = 0; i < k; ++i) {
-    FaceHandle f = star_.faces[i];
-    const int c = star_.at[i];
+    FaceHandle f = w.star.faces[i];
+    const int c = w.star.at[i];
     const int spoke = f->info()[Triangulation::cw(c)], ring = f->info()[c];
     for (int r : {spoke, ring}) {
       old_cost += records_[r].cost();
-      for (int s = records_[r].head; s >= 0; s = samples_[s].next) collected_.push_back(s);
+      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
     }
-    region_.push_back({v, star_.ring[i]->info(), spoke});
-    region_.push_back({star_.ring[i]->info(), star_.ring[(i + 1) % k]->info(), ring});
+    w.region.push_back({v, w.star.ring[i]->info(), spoke});
+    w.region.push_back({w.star.ring[i]->info(), w.star.ring[(i + 1) % k]->info(), ring});
   }
   // v*, then closer to v when the normal-cost optimum does not lower the whole cost (the
   // tangential part and the reassignment are not in the closed form).
@@ -614,13 +644,13 @@ bool Engine::relocate(int v) {
     if (moved == old) return false;
     bool in_kernel = true;
     for (int i = 0; i < k && in_kernel; ++i)
-      in_kernel = is_ccw(moved, star_.ring[i]->point(), star_.ring[(i + 1) % k]->point());
+      in_kernel = is_ccw(moved, w.star.ring[i]->point(), w.star.ring[(i + 1) % k]->point());
     if (!in_kernel) continue;
     vh_[v]->set_point(moved);
     bool ok = true;
-    const double new_cost = evaluate_region(ok);
+    const double new_cost = evaluate_region(w, ok);
     if (ok && new_cost < old_cost) {
-      commit_region();
+      commit_region(w);
       ++stats_.relocations;
       return true;
     }
@@ -634,12 +664,13 @@ bool Engine::relocate(int v) {
 // A random half-edge from an alive vertex to a neighbour that is not a pin.
 bool Engine::pick_random(int& src, int& dst) {
   if (dense_.empty()) return false;
+  Workspace& w = ws_[0];
   for (int tries = 0; tries < 8; ++tries) {
     std::uniform_int_distribution<size_t> pv(0, dense_.size() - 1);
     src = dense_[pv(rng_)];
-    collect_star(vh_[src], star_);
-    std::uniform_int_distribution<size_t> pn(0, star_.ring.size() - 1);
-    dst = star_.ring[pn(rng_)]->info();
+    collect_star(vh_[src], w.star);
+    std::uniform_int_distribution<size_t> pn(0, w.star.ring.size() - 1);
+    dst = w.star.ring[pn(rng_)]->info();
     if (!is_pin(dst)) return true;
   }
   return false;
@@ -659,17 +690,16 @@ void Engine::touch(int v) {
 void Engine::update_vertex(int v) {
   dirty_[v] = 0;
   if (is_pin(v) || !alive_[v]) return;
-  collect_star(vh_[v], star_);
-  std::vector<int> neighbours;  // small; star_ is overwritten by the simulations
-  neighbours.reserve(star_.ring.size());
-  for (VertexHandle w : star_.ring)
-    if (!is_pin(w->info())) neighbours.push_back(w->info());
+  Star& star = ws_[0].star;
+  collect_star(vh_[v], star);
+  candidates_.clear();
+  for (VertexHandle u : star.ring)
+    if (!is_pin(u->info())) candidates_.push_back({v, u->info(), 0, false});
+  simulate_candidates();
   double best = kInf;
   int best_w = -1;
-  for (int w : neighbours) {
-    double delta;
-    if (simulate_collapse(v, w, delta) && delta < best) { best = delta; best_w = w; }
-  }
+  for (const Candidate& c : candidates_)
+    if (c.ok && c.delta < best) { best = c.delta; best_w = c.dst; }
   if (best_w < 0) {
     heap_.remove(v);
     return;
@@ -679,12 +709,13 @@ void Engine::update_vertex(int v) {
 }
 
 // Collects into affected_ the vertices whose best collapse may change with the star of
-// `center` (which must be in star_): center, its ring and the vertices beyond its ring edges.
+// `center` (which must be in w.star): center, its ring and the vertices beyond its ring edges.
 void Engine::collect_affected(int center) {
+  const Workspace& w = ws_[0];
   affected_.clear();
   if (++stamp_now_ == 0) { std::fill(stamp_.begin(), stamp_.end(), 0); stamp_now_ = 1; }
-  auto add = [&](VertexHandle w) {
-    const int id = w->info();
+  auto add = [&](VertexHandle u) {
+    const int id = u->info();
     if (id < 4 || !alive_[id] || stamp_[id] == stamp_now_) return;
     stamp_[id] = stamp_now_;
     affected_.push_back(id);
@@ -693,10 +724,10 @@ void Engine::collect_affected(int center) {
     stamp_[center] = stamp_now_;
     affected_.push_back(center);
   }
-  for (size_t i = 0; i < star_.faces.size(); ++i) {
-    add(star_.ring[i]);
-    FaceHandle o = star_.faces[i]->neighbor(star_.at[i]);
-    add(o->vertex(o->index(star_.faces[i])));
+  for (size_t i = 0; i < w.star.faces.size(); ++i) {
+    add(w.star.ring[i]);
+    FaceHandle o = w.star.faces[i]->neighbor(w.star.at[i]);
+    add(o->vertex(o->index(w.star.faces[i])));
   }
 }
 
@@ -754,13 +785,15 @@ ReconstructResult Engine::run() {
   while (dense_.size() > stop_at) {
     int src = -1, dst = -1;
     if (!exhaustive_) {
-      double best = kInf;
+      candidates_.clear();
       for (size_t s = 0; s < opt_.sample_size; ++s) {
         int u, w;
-        if (!pick_random(u, w)) continue;
-        double delta;
-        if (simulate_collapse(u, w, delta) && delta < best) { best = delta; src = u; dst = w; }
+        if (pick_random(u, w)) candidates_.push_back({u, w, 0, false});
       }
+      simulate_candidates();
+      double best = kInf;
+      for (const Candidate& c : candidates_)
+        if (c.ok && c.delta < best) { best = c.delta; src = c.src; dst = c.dst; }
       if (src < 0) {
         success_rate *= 1 - kRateWindow;
         if (success_rate < kMinSuccessRate) switch_to_exhaustive();
@@ -782,7 +815,7 @@ ReconstructResult Engine::run() {
     }
     // The vertices of the old ring are N_{i,1}; their neighbourhoods make the update stencil.
     ring_ids.clear();
-    for (VertexHandle w : star_.ring) ring_ids.push_back(w->info());
+    for (VertexHandle u : ws_[0].star.ring) ring_ids.push_back(u->info());
     if (exhaustive_) {
       todo.assign(affected_.begin(), affected_.end());
       for (int v : todo) touch(v);
@@ -813,6 +846,11 @@ ReconstructResult Engine::run() {
     }
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
+  for (const Workspace& w : ws_) {
+    stats_.simulations += w.simulations;
+    stats_.blocked += w.blocked;
+    stats_.tolerance_rejections += w.tolerance_rejections;
+  }
   stats_.seconds_simplify = seconds_since(t1);
   if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
 
@@ -837,6 +875,7 @@ ReconstructResult Engine::run() {
 // --- Results (Sec. 3.5) ------------------------------------------------------------------------
 
 Reconstruction Engine::extract(size_t target) {
+  Workspace& w = ws_[0];
   Reconstruction res;
   res.target = target;
   res.total_mass = total_mass_;
@@ -851,9 +890,9 @@ Reconstruction Engine::extract(size_t target) {
   for (const EdgeRecord& rec : records_) {
     if (!rec.used) continue;
     if (rec.solid) {
-      collected_.clear();
-      for (int s = rec.head; s >= 0; s = samples_[s].next) collected_.push_back(s);
-      const EdgeCost c = plan_edge(rec.a, rec.b, collected_.data(), static_cast<int>(collected_.size())).edge;
+      w.collected.clear();
+      for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
+      const EdgeCost c = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size())).edge;
       normal += c.normal;
       tangential += c.tangential;
       ResultEdge e;

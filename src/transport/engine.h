@@ -4,6 +4,7 @@
 
 #include "otvec/reconstruct.h"
 #include "transport/indexed_heap.h"
+#include "transport/parallel_for.h"
 #include "transport/triangulation.h"
 
 #include <chrono>
@@ -43,6 +44,25 @@ struct RegionEdge {
   EdgePlan plan = {};
 };
 
+// The work area of one simulation (no allocation once warmed up); one per thread.
+struct Workspace {
+  Star star;
+  std::vector<int> poly;                     // ring after flips
+  std::vector<std::array<int, 3>> flips;     // triangles left outside by flips
+  std::vector<int> collected;                // samples to reassign
+  std::vector<int> assign;                   // region edge of each collected sample
+  std::vector<int> bucket;                   // collected samples grouped by region edge
+  std::vector<RegionEdge> region;
+  struct SegmentData { double ax, ay, ex, ey, inv_len2; int edge; };
+  std::vector<SegmentData> segments;
+  std::vector<NewTriangle> triangles;
+  std::vector<EdgeSample> edge_samples;
+  std::vector<Atom1d> atoms;
+  struct Blocking { int index; double d; };
+  std::vector<Blocking> blocking;
+  size_t simulations = 0, blocked = 0, tolerance_rejections = 0;  // counters, summed at the end
+};
+
 class Engine {
 public:
   Engine(const std::vector<WeightedPoint>& points, const ReconstructOptions& options);
@@ -58,13 +78,14 @@ private:
   void refresh_record(int r);
 
   // --- costs of one edge, and of a region (Sec. 2.3-2.4)
-  EdgePlan plan_edge(int a, int b, const int* samples, int n);
-  double evaluate_region(bool& within_tolerance);
-  void commit_region();
+  EdgePlan plan_edge(Workspace& w, int a, int b, const int* samples, int n);
+  double evaluate_region(Workspace& w, bool& within_tolerance);
+  void commit_region(Workspace& w);
 
   // --- collapse (Sec. 3.3, 3.3.1)
-  bool simulate_collapse(int src, int dst, double& delta);
-  bool make_collapsible(int src, int dst);
+  bool simulate_collapse(Workspace& w, int src, int dst, double& delta);
+  void simulate_candidates();
+  bool make_collapsible(Workspace& w, int src, int dst);
   bool apply_collapse(int src, int dst);
 
   // --- relocation (Sec. 3.4)
@@ -107,25 +128,14 @@ private:
   std::chrono::steady_clock::time_point exhaustive_since_;
   size_t target_ = 0;
 
-  // Work area of the last simulation (no allocation once warmed up).
-  Star star_;
-  std::vector<int> poly_;                     // ring after flips
-  std::vector<std::array<int, 3>> flips_;     // triangles left outside by flips
-  std::vector<int> collected_;                // samples to reassign
-  std::vector<int> assign_;                   // region edge of each collected sample
-  std::vector<int> bucket_;                   // collected samples grouped by region edge
-  std::vector<RegionEdge> region_;
-  struct SegmentData { double ax, ay, ex, ey, inv_len2; int edge; };
-  std::vector<SegmentData> segments_;
-  std::vector<NewTriangle> triangles_;
-  std::vector<EdgeSample> edge_samples_;
-  std::vector<Atom1d> atoms_;
+  std::vector<Workspace> ws_;     // one per thread; ws_[0] is the main thread's
+  ParallelFor parallel_;
   std::vector<int> affected_;
   std::vector<int> dead_records_;
   std::vector<unsigned> stamp_;
   unsigned stamp_now_ = 0;
-  struct Blocking { int index; double d; };
-  std::vector<Blocking> blocking_;
+  struct Candidate { int src, dst; double delta; bool ok; };
+  std::vector<Candidate> candidates_;
 
   ReconstructStats stats_;
 };

@@ -1,0 +1,99 @@
+#pragma once
+// A small pool of threads for short parallel loops: run(n, fn) calls fn(i, t) for every i in
+// [0, n), thread t (0 is the caller) taking i = t, t + T, t + 2T, ... The split depends only on
+// n and T, so that a caller that reduces results in index order gets the same answer as with
+// one thread.
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace otvec::detail {
+
+class ParallelFor {
+public:
+  using Body = std::function<void(int, int)>;
+
+  explicit ParallelFor(int threads = 1) : wanted_(std::max(1, threads)) {}
+  ~ParallelFor() { stop(); }
+  ParallelFor(const ParallelFor&) = delete;
+  ParallelFor& operator=(const ParallelFor&) = delete;
+
+  int threads() const { return wanted_; }
+
+  // Asks for a pool of `threads` threads (1: the caller alone), started at the first run().
+  void start(int threads) {
+    stop();
+    wanted_ = std::max(1, threads);
+  }
+
+  void run(int n, const Body& fn) {
+    const int T = threads();
+    if (T == 1 || n <= 1) {
+      for (int i = 0; i < n; ++i) fn(i, 0);
+      return;
+    }
+    if (workers_.empty()) {
+      stop_ = false;
+      const uint64_t now = generation_.load();
+      for (int t = 1; t < T; ++t) workers_.emplace_back([this, t, now] { work(t, now); });
+    }
+    fn_ = &fn;
+    n_ = n;
+    error_ = nullptr;
+    pending_.store(T - 1);
+    generation_.fetch_add(1);
+    generation_.notify_all();
+    share(0, T);
+    for (int p = pending_.load(); p != 0; p = pending_.load()) pending_.wait(p);
+    if (error_) std::rethrow_exception(error_);
+  }
+
+private:
+  void share(int t, int T) {
+    try {
+      for (int i = t; i < n_; i += T) (*fn_)(i, t);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+
+  void work(int t, uint64_t seen) {
+    for (;;) {
+      // Spin a little before sleeping: the next loop usually comes within microseconds.
+      for (int spin = 0; spin < 4000 && generation_.load() == seen && !stop_; ++spin) std::this_thread::yield();
+      generation_.wait(seen);
+      seen = generation_.load();
+      if (stop_) return;
+      share(t, threads());
+      if (pending_.fetch_sub(1) == 1) pending_.notify_one();
+    }
+  }
+
+  void stop() {
+    if (workers_.empty()) return;
+    stop_ = true;
+    generation_.fetch_add(1);
+    generation_.notify_all();
+    for (std::thread& w : workers_) w.join();
+    workers_.clear();
+  }
+
+  int wanted_ = 1;
+  std::vector<std::thread> workers_;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+  const Body* fn_ = nullptr;
+  int n_ = 0;
+  std::exception_ptr error_;
+  std::mutex error_mutex_;
+};
+
+} // namespace otvec::detail
