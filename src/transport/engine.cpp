@@ -319,6 +319,7 @@ void Engine::refresh_record(int r) {
   EdgeRecord& rec = records_[r];
   if (!rec.used) return;
   w.collected.clear();
+  w.collected_src = -1;  // (no longer the points of a simulated star)
   for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
   const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size()));
   rec.squared_cost = plan.cost();
@@ -406,6 +407,7 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
 
 // Writes the evaluated region into the records (each region edge must have one by now).
 void Engine::commit_region(Workspace& w) {
+  ++version_;
   for (RegionEdge& e : w.region) {
     EdgeRecord& rec = records_[e.record];
     rec.head = -1;
@@ -481,17 +483,13 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
     if (w.poly[i] == dst) j = i;
   }
   if (j < 0) return false;
-  // The points and the old cost of every edge of the star.
-  w.collected.clear();
-  double old_cost = 0;
+  // The edges of the star: spokes and ring edges (the ring edges stay in the region).
   w.region.clear();
+  w.star_records.clear();
   for (int i = 0; i < k; ++i) {
     FaceHandle f = w.star.faces[i];
     const int c = w.star.at[i];
-    for (int r : {f->info()[Triangulation::cw(c)], f->info()[c]}) {
-      old_cost += records_[r].cost();
-      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
-    }
+    for (int r : {f->info()[Triangulation::cw(c)], f->info()[c]}) w.star_records.push_back(r);
     w.region.push_back({w.poly[i], w.poly[(i + 1) % k], f->info()[c]});
   }
   w.flips.clear();
@@ -499,6 +497,19 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
     ++w.blocked;
     return false;
   }
+  // Their points and old cost: those of the last simulation when it had the same src and
+  // nothing changed since (the half-edges of one vertex share its star).
+  if (w.collected_src != src || w.collected_version != version_) {
+    w.collected.clear();
+    w.collected_cost = 0;
+    for (int r : w.star_records) {
+      w.collected_cost += records_[r].cost();
+      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
+    }
+    w.collected_src = src;
+    w.collected_version = version_;
+  }
+  const double old_cost = w.collected_cost;
   // The new triangles: those the flips left outside, then the fan from dst.
   w.triangles.clear();
   for (const auto& t : w.flips) {
@@ -624,6 +635,7 @@ bool Engine::relocate(int v) {
   const Point old = pos(v);
   const int k = static_cast<int>(w.star.ring.size());
   w.collected.clear();
+  w.collected_src = -1;  // (no longer the points of a simulated star)
   w.region.clear();
   double old_cost = 0;
   for (int i = 0; i < k; ++i) {
@@ -891,6 +903,7 @@ Reconstruction Engine::extract(size_t target) {
     if (!rec.used) continue;
     if (rec.solid) {
       w.collected.clear();
+      w.collected_src = -1;  // (no longer the points of a simulated star)
       for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
       const EdgeCost c = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size())).edge;
       normal += c.normal;

@@ -47,9 +47,13 @@ struct RegionEdge {
 // The work area of one simulation (no allocation once warmed up); one per thread.
 struct Workspace {
   Star star;
+  std::vector<int> star_records;             // the star's spokes and ring edges
   std::vector<int> poly;                     // ring after flips
   std::vector<std::array<int, 3>> flips;     // triangles left outside by flips
   std::vector<int> collected;                // samples to reassign
+  int collected_src = -1;                    // the vertex whose star they are (-1: none)
+  uint64_t collected_version = 0;            // Engine::version_ when collected
+  double collected_cost = 0;                 // the old cost of that star's edges
   std::vector<int> assign;                   // region edge of each collected sample
   std::vector<int> bucket;                   // collected samples grouped by region edge
   std::vector<RegionEdge> region;
@@ -130,6 +134,7 @@ private:
 
   std::vector<Workspace> ws_;     // one per thread; ws_[0] is the main thread's
   ParallelFor parallel_;
+  uint64_t version_ = 0;          // counts the changes of the plan (commits)
   std::vector<int> affected_;
   std::vector<int> dead_records_;
   std::vector<unsigned> stamp_;
