@@ -66,8 +66,8 @@ private:
 
   void work(int t, uint64_t seen) {
     for (;;) {
-      // Spin a little before sleeping: the next loop usually comes within microseconds.
-      for (int spin = 0; spin < 4000 && generation_.load() == seen && !stop_; ++spin) std::this_thread::yield();
+      // Spin a little (some microseconds) before sleeping: the next loop often comes that soon.
+      for (int spin = 0; spin < 20000 && generation_.load(std::memory_order_relaxed) == seen; ++spin) {}
       generation_.wait(seen);
       seen = generation_.load();
       if (stop_) return;
