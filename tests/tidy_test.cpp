@@ -1,10 +1,12 @@
 // Structure clean-up: ends that stop short of a stroke join it, split X-junctions become one
 // vertex, spurs and specks go; never a crossing, and the mass stays.
 #include "helpers.h"
+#include "otvec/follow_curves.h"
 #include "otvec/tidy.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace otvec;
@@ -217,6 +219,84 @@ TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
     ++runs;
   }
   EXPECT_EQ(runs, 20u);
+}
+
+// Points along a polyline, one every `step`, mass 1.
+std::vector<WeightedPoint> ink_along(const std::vector<Vec2>& line, double step) {
+  std::vector<WeightedPoint> pts;
+  for (size_t i = 1; i < line.size(); ++i) {
+    const double len = std::hypot(line[i].x - line[i - 1].x, line[i].y - line[i - 1].y);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      pts.push_back({line[i - 1].x + t * (line[i].x - line[i - 1].x), line[i - 1].y + t * (line[i].y - line[i - 1].y), 1});
+    }
+  }
+  return pts;
+}
+
+// A circular arc drawn as a polygon turning 40 degrees at each vertex: every edge is split at
+// the ink, the new vertices land on the arc, and the mass stays. A corner between straight
+// sides, turning as much, is left alone.
+TEST(FollowCurves, SplitsEdgesThatCutAcrossACurveNotCorners) {
+  const double radius = 30;
+  std::vector<Vec2> arc, poly;
+  for (int k = 0; k <= 360; ++k) {
+    const double t = k * M_PI / 180 * 120 / 360;  // 0..120 degrees
+    arc.push_back({radius * std::cos(t), radius * std::sin(t)});
+  }
+  Builder b;
+  for (int k = 0; k <= 3; ++k) {
+    const double t = k * 40 * M_PI / 180;
+    b.vertex(radius * std::cos(t), radius * std::sin(t));
+    if (k > 0) b.edge(k - 1, k, 2);
+  }
+  const double mass = mass_of(b.r);
+  const size_t split = follow_curves(b.r, ink_along(arc, 0.25));
+  EXPECT_EQ(split, 3u);
+  EXPECT_EQ(b.r.edges.size(), 6u);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9);
+  for (size_t v = 4; v < b.r.vertices.size(); ++v)
+    EXPECT_NEAR(std::hypot(b.r.vertices[v].x, b.r.vertices[v].y), radius, 0.3);
+
+  Builder c;
+  c.vertex(0, 0);
+  c.vertex(30, 0);
+  c.vertex(30 + 30 * std::cos(M_PI / 4), 30 * std::sin(M_PI / 4));
+  c.edge(0, 1, 2);
+  c.edge(1, 2, 2);
+  const std::vector<Vec2> sides = {c.r.vertices[0], c.r.vertices[1], c.r.vertices[2]};
+  EXPECT_EQ(follow_curves(c.r, ink_along(sides, 0.25)), 0u);
+  EXPECT_EQ(c.r.edges.size(), 2u);
+}
+
+// A split that would cross another edge is not made.
+TEST(FollowCurves, NeverMakesACrossing) {
+  const double radius = 30;
+  std::vector<Vec2> arc;
+  for (int k = 0; k <= 120; ++k) {
+    const double t = k * M_PI / 180 * 80 / 120;
+    arc.push_back({radius * std::cos(t), radius * std::sin(t)});
+  }
+  Builder b;
+  for (int k = 0; k <= 2; ++k) {
+    const double t = k * 40 * M_PI / 180;
+    b.vertex(radius * std::cos(t), radius * std::sin(t));
+    if (k > 0) b.edge(k - 1, k, 2);
+  }
+  // A short radial edge between the first edge's middle and the arc, 1 unit from the middle.
+  const double t = 20 * M_PI / 180;
+  const Vec2 dir{std::cos(t), std::sin(t)}, back{std::sin(t), -std::cos(t)};
+  const int p = b.vertex(28.6 * dir.x + back.x, 28.6 * dir.y + back.y);
+  const int q = b.vertex(30.6 * dir.x + back.x, 30.6 * dir.y + back.y);
+  ASSERT_FALSE(has_crossing_edges(b.r));
+  b.edge(p, q, 2);
+  follow_curves(b.r, ink_along(arc, 0.25));
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // The first edge stayed whole: its split would cross (p, q).
+  bool whole = false;
+  for (const ResultEdge& e : b.r.edges) whole |= (e.a == 0 && e.b == 1) || (e.a == 1 && e.b == 0);
+  EXPECT_TRUE(whole);
 }
 
 } // namespace
