@@ -51,7 +51,6 @@ add_library(otvec
   src/export/line_art_writer.cpp
   src/export/data_writers.cpp
   src/result/tidy_structure.cpp
-  src/result/follow_curves.cpp
   src/compare/svg_read.cpp
   src/compare/ink_compare.cpp
   src/compare/drawing_cost.cpp

@@ -1,7 +1,6 @@
 // Structure clean-up: ends that stop short of a stroke join it, split X-junctions become one
 // vertex, spurs and specks go; never a crossing, and the mass stays.
 #include "helpers.h"
-#include "otvec/follow_curves.h"
 #include "otvec/tidy.h"
 
 #include <gtest/gtest.h>
@@ -235,24 +234,38 @@ std::vector<WeightedPoint> ink_along(const std::vector<Vec2>& line, double step)
   return pts;
 }
 
+// The curve step alone (the other steps off), on the ink `ink`; returns the edges split.
+size_t follow_curves(Reconstruction& r, const std::vector<WeightedPoint>& ink) {
+  TidyOptions o;
+  o.snap = o.merge = o.spur = o.speck = o.straighten = 0;
+  return tidy_structure(r, o, ink).curved;
+}
+
+// A polygon of `sides` edges, its vertices 40 degrees apart on the circle of radius `radius`
+// (from angle 0), and the ink of that arc of the circle, a point every 0.25 unit.
+std::vector<WeightedPoint> arc_polygon(Builder& b, double radius, int sides) {
+  std::vector<Vec2> arc;
+  for (int k = 0; k <= 120 * sides; ++k) {
+    const double t = k / 3.0 * M_PI / 180;  // every third of a degree
+    arc.push_back({radius * std::cos(t), radius * std::sin(t)});
+  }
+  for (int k = 0; k <= sides; ++k) {
+    const double t = k * 40 * M_PI / 180;
+    b.vertex(radius * std::cos(t), radius * std::sin(t));
+    if (k > 0) b.edge(k - 1, k, 2);
+  }
+  return ink_along(arc, 0.25);
+}
+
 // A circular arc drawn as a polygon turning 40 degrees at each vertex: every edge is split at
 // the ink, the new vertices land on the arc, and the mass stays. A corner between straight
 // sides, turning as much, is left alone.
 TEST(FollowCurves, SplitsEdgesThatCutAcrossACurveNotCorners) {
   const double radius = 30;
-  std::vector<Vec2> arc, poly;
-  for (int k = 0; k <= 360; ++k) {
-    const double t = k * M_PI / 180 * 120 / 360;  // 0..120 degrees
-    arc.push_back({radius * std::cos(t), radius * std::sin(t)});
-  }
   Builder b;
-  for (int k = 0; k <= 3; ++k) {
-    const double t = k * 40 * M_PI / 180;
-    b.vertex(radius * std::cos(t), radius * std::sin(t));
-    if (k > 0) b.edge(k - 1, k, 2);
-  }
+  const std::vector<WeightedPoint> ink = arc_polygon(b, radius, 3);
   const double mass = mass_of(b.r);
-  const size_t split = follow_curves(b.r, ink_along(arc, 0.25));
+  const size_t split = follow_curves(b.r, ink);
   EXPECT_EQ(split, 3u);
   EXPECT_EQ(b.r.edges.size(), 6u);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9);
@@ -272,26 +285,16 @@ TEST(FollowCurves, SplitsEdgesThatCutAcrossACurveNotCorners) {
 
 // A split that would cross another edge is not made.
 TEST(FollowCurves, NeverMakesACrossing) {
-  const double radius = 30;
-  std::vector<Vec2> arc;
-  for (int k = 0; k <= 120; ++k) {
-    const double t = k * M_PI / 180 * 80 / 120;
-    arc.push_back({radius * std::cos(t), radius * std::sin(t)});
-  }
   Builder b;
-  for (int k = 0; k <= 2; ++k) {
-    const double t = k * 40 * M_PI / 180;
-    b.vertex(radius * std::cos(t), radius * std::sin(t));
-    if (k > 0) b.edge(k - 1, k, 2);
-  }
+  const std::vector<WeightedPoint> ink = arc_polygon(b, 30, 2);
   // A short radial edge between the first edge's middle and the arc, 1 unit from the middle.
   const double t = 20 * M_PI / 180;
   const Vec2 dir{std::cos(t), std::sin(t)}, back{std::sin(t), -std::cos(t)};
   const int p = b.vertex(28.6 * dir.x + back.x, 28.6 * dir.y + back.y);
   const int q = b.vertex(30.6 * dir.x + back.x, 30.6 * dir.y + back.y);
-  ASSERT_FALSE(has_crossing_edges(b.r));
   b.edge(p, q, 2);
-  follow_curves(b.r, ink_along(arc, 0.25));
+  ASSERT_FALSE(has_crossing_edges(b.r));
+  follow_curves(b.r, ink);
   EXPECT_FALSE(has_crossing_edges(b.r));
   // The first edge stayed whole: its split would cross (p, q).
   bool whole = false;

@@ -11,7 +11,6 @@
 #include "otvec/polylines.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
-#include "otvec/follow_curves.h"
 #include "otvec/tidy.h"
 
 #include <CLI/CLI.hpp>
@@ -261,18 +260,15 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   if (show_bar) say("\n");
   // Structure at the scale of the strokes (images): ends that stop short of a stroke join it,
   // junctions closer than a stroke width become one, spurs shorter than one go.
+  // For images, edges that cut across a curve of the ink are split at it.
   otvec::TidyStats tidied;
-  size_t curved = 0;
   const bool tidy = s.tidy == "on" || (s.tidy == "auto" && image);
   if (tidy) {
     otvec::TidyOptions to;
     to.min_width = image ? 1.0 : 0.0;
-    tidied = otvec::tidy_structure(res.result, to);
-    for (auto& level : res.levels) otvec::tidy_structure(level, to);
-    if (image) {
-      curved = otvec::follow_curves(res.result, input.points);
-      for (auto& level : res.levels) otvec::follow_curves(level, input.points);
-    }
+    const std::span<const otvec::WeightedPoint> ink = image ? std::span<const otvec::WeightedPoint>(input.points) : std::span<const otvec::WeightedPoint>();
+    tidied = otvec::tidy_structure(res.result, to, ink);
+    for (auto& level : res.levels) otvec::tidy_structure(level, to, ink);
   }
   const auto t2 = Clock::now();
 
@@ -344,7 +340,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["blocked_collapses"] = res.stats.blocked;
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
   j["simulations"] = res.stats.simulations;
-  if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"specks", tidied.specks}, {"curved", curved}};
+  if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"specks", tidied.specks}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},

@@ -2,11 +2,13 @@
 //! \file tidy.h
 //! Structure clean-up of a reconstruction's graph, at the scale of its strokes: dangling ends
 //! that stop short of a stroke join it (T- and X-junctions), junctions closer than a stroke
-//! width become one, spurs shorter than a stroke width go, and specks of ink become isolated
-//! vertices. Plain data in and out.
+//! width become one, spurs shorter than a stroke width go, specks of ink become isolated
+//! vertices, and (given the ink) edges that cut across a curve are split at it. Plain data in
+//! and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
+#include <span>
 
 namespace otvec {
 
@@ -18,6 +20,14 @@ struct TidyOptions {
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
+  //! Given the ink: an edge next to a vertex of degree 2 turning by curve_min_turn to
+  //! curve_max_turn degrees is split at the ink when the ink beside its middle lies this far off
+  //! it on average, input units (0: off). A polygon vertex on a smooth turn then stops reading as
+  //! a corner; a corner between straight sides stays.
+  double curve_offset = 0.25;
+  double curve_min_turn = 20;   //!< degrees: a vertex turning less is on a straight run
+  double curve_max_turn = 70;   //!< degrees: a vertex turning more is a corner
+  double curve_min_length = 4;  //!< input units: shorter edges are not split for a curve
 };
 
 //! What tidy_structure() changed.
@@ -27,11 +37,13 @@ struct TidyStats {
   size_t pruned = 0;   //!< spurs removed
   size_t straightened = 0; //!< kinks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices
+  size_t curved = 0;   //!< edges split at the ink of a curve
 };
 
 //! \brief Cleans up the graph of `r` in place. Mass is conserved (a removed spur's mass goes to
 //! its junction vertex; a split edge's mass and costs are shared in proportion to length); no
 //! change is made that would make two edges cross. `cost` and its parts stay the engine's.
-TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options);
+//! \param ink the points `r` was made from, for following curves (empty: that step is skipped)
+TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {});
 
 } // namespace otvec

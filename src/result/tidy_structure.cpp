@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace otvec {
@@ -39,6 +40,34 @@ std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return {{a.x + t * ux, a.y + t * uy}, t};
 }
 
+// Points on a uniform grid, for the points beside one edge.
+struct PointGrid {
+  double cell, x0, y0;
+  int nx, ny;
+  std::vector<std::vector<int>> cells;
+  PointGrid(std::span<const WeightedPoint> pts, double c) : cell(c) {
+    double x1 = -1e300, y1 = -1e300;
+    x0 = y0 = 1e300;
+    for (const WeightedPoint& p : pts) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
+    if (pts.empty()) x0 = y0 = x1 = y1 = 0;
+    nx = static_cast<int>((x1 - x0) / cell) + 1;
+    ny = static_cast<int>((y1 - y0) / cell) + 1;
+    cells.assign(static_cast<size_t>(nx) * ny, {});
+    for (size_t i = 0; i < pts.size(); ++i) cells[index(pts[i].x, pts[i].y)].push_back(static_cast<int>(i));
+  }
+  size_t index(double x, double y) const {
+    const int i = std::clamp(static_cast<int>((x - x0) / cell), 0, nx - 1), j = std::clamp(static_cast<int>((y - y0) / cell), 0, ny - 1);
+    return static_cast<size_t>(j) * nx + i;
+  }
+  template <class F> void around(Vec2 lo, Vec2 hi, F&& f) const {
+    const int i0 = std::clamp(static_cast<int>((lo.x - x0) / cell), 0, nx - 1), i1 = std::clamp(static_cast<int>((hi.x - x0) / cell), 0, nx - 1);
+    const int j0 = std::clamp(static_cast<int>((lo.y - y0) / cell), 0, ny - 1), j1 = std::clamp(static_cast<int>((hi.y - y0) / cell), 0, ny - 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        for (int k : cells[static_cast<size_t>(j) * nx + i]) f(k);
+  }
+};
+
 class Graph {
 public:
   Graph(Reconstruction& r, const TidyOptions& o) : r_(r), o_(o), inc_(r.vertices.size()) {
@@ -60,6 +89,7 @@ public:
   size_t prune_spurs();
   size_t drop_specks();
   size_t straighten(double deviation);
+  size_t follow_curves(std::span<const WeightedPoint> ink);
   void compact();
 
 private:
@@ -386,6 +416,61 @@ size_t Graph::straighten(double deviation) {
   return done;
 }
 
+// Splits, at the ink, the edges next to a vertex of degree 2 turning moderately, where the ink
+// beside the edge's middle lies off it (TidyOptions::curve_offset).
+size_t Graph::follow_curves(std::span<const WeightedPoint> ink) {
+  // The edges to look at: both edges of every vertex of degree 2 that turns moderately.
+  std::vector<char> look(r_.edges.size(), 0);
+  const double cos_min = std::cos(o_.curve_min_turn * M_PI / 180), cos_max = std::cos(o_.curve_max_turn * M_PI / 180);
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 2) continue;
+    const Vec2 p = pos(v), a = pos(other(inc_[v][0], v)), b = pos(other(inc_[v][1], v));
+    const double ux = p.x - a.x, uy = p.y - a.y, wx = b.x - p.x, wy = b.y - p.y;
+    const double lu = std::hypot(ux, uy), lw = std::hypot(wx, wy);
+    if (lu <= 0 || lw <= 0) continue;
+    const double c = (ux * wx + uy * wy) / (lu * lw);  // cosine of the turn
+    if (c < cos_min && c > cos_max) look[inc_[v][0]] = look[inc_[v][1]] = 1;
+  }
+  if (std::none_of(look.begin(), look.end(), [](char c) { return c; })) return 0;
+  const PointGrid grid(ink, 4.0);
+  size_t done = 0;
+  for (size_t ei = 0; ei < look.size(); ++ei) {
+    const int e = static_cast<int>(ei);
+    if (!look[ei] || !alive(e)) continue;
+    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+    const double len = length(e);
+    if (len < o_.curve_min_length) continue;
+    const double tx = (b.x - a.x) / len, ty = (b.y - a.y) / len, nx = -ty, ny = tx;
+    // The ink beside the middle of the edge: along it t in [0.3, 0.7] of its length, across it
+    // within half its stroke width and one more unit (at least 1.5).
+    const double reach = std::max(1.5, 0.5 * edge(e).width + 1.0);
+    const Vec2 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    const double half = 0.2 * len + reach;
+    double mass = 0, offset = 0;
+    grid.around({mid.x - half, mid.y - half}, {mid.x + half, mid.y + half}, [&](int k) {
+      const WeightedPoint& q = ink[k];
+      const double qx = q.x - a.x, qy = q.y - a.y;
+      const double t = (qx * tx + qy * ty) / len, d = qx * nx + qy * ny;
+      if (t < 0.3 || t > 0.7 || std::abs(d) > reach) return;
+      mass += q.mass;
+      offset += q.mass * d;
+    });
+    if (mass <= 0) continue;
+    offset /= mass;
+    if (std::abs(offset) < o_.curve_offset || std::abs(offset) > 0.25 * len) continue;
+    const Vec2 m{mid.x + offset * nx, mid.y + offset * ny};
+    if (crosses(a, m, edge(e).a, -1, {e}) || crosses(m, b, -1, edge(e).b, {e})) continue;
+    const int v = static_cast<int>(r_.vertices.size());
+    r_.vertices.push_back(m);
+    r_.vertex_mass.push_back(0);
+    inc_.emplace_back();
+    split(e, 0.5, v);
+    ++done;
+  }
+  return done;
+}
+
 size_t Graph::drop_specks() {
   // The drawing's typical ink per length and stroke width (mass-weighted medians).
   std::vector<std::pair<double, double>> dens, wid;  // (value, mass)
@@ -487,7 +572,7 @@ void Graph::compact() {
 
 } // namespace
 
-TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options) {
+TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink) {
   TidyStats stats;
   if (r.edges.empty()) return stats;
   Graph g(r, options);
@@ -496,6 +581,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options) {
   if (options.spur > 0) stats.pruned = g.prune_spurs();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten);
   if (options.speck > 0) stats.specks = g.drop_specks();
+  if (options.curve_offset > 0 && !ink.empty()) stats.curved = g.follow_curves(ink);
   g.compact();
   return stats;
 }
