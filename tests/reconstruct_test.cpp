@@ -224,7 +224,7 @@ TEST(Reconstruct, AutomaticSubsetForLargeInputs) {
   ReconstructOptions o = target(10);
   o.init_min = 1000;
   const ReconstructResult res = reconstruct(points, o);
-  EXPECT_TRUE(res.stats.initial_subset);
+  EXPECT_LT(res.stats.initial_vertices, res.stats.distinct_points);  // a subset
   EXPECT_EQ(res.stats.initial_vertices, 1000u);
   EXPECT_NEAR(result_mass(res.result), 5000.0, 1e-9 * 5000);
   EXPECT_LT(worst_corner_error(res.result, star_corners(5, 10, 4, {0, 0})), 1.0);
@@ -232,13 +232,13 @@ TEST(Reconstruct, AutomaticSubsetForLargeInputs) {
   EXPECT_EQ(reconstruct(points, o).stats.initial_vertices, 1600u);
   o.init_per_vertex = 0;  // off: all points
   const ReconstructResult all = reconstruct(points, o);
-  EXPECT_FALSE(all.stats.initial_subset);
   EXPECT_EQ(all.stats.initial_vertices, all.stats.distinct_points);
   // Without a vertex target (a tolerance), all points.
   ReconstructOptions t;
   t.tolerance = 0.3;
   t.init_min = 1000;
-  EXPECT_FALSE(reconstruct(points, t).stats.initial_subset);
+  const ReconstructResult tol = reconstruct(points, t);
+  EXPECT_EQ(tol.stats.initial_vertices, tol.stats.distinct_points);
 }
 
 // Simulations run on several threads, and the result is the same for any thread count, in both

@@ -94,7 +94,6 @@ struct ReconstructStats {
   size_t input_points = 0;       //!< points given
   size_t distinct_points = 0;    //!< after merging coincident points
   size_t initial_vertices = 0;   //!< vertices of T0 (pins not counted)
-  bool initial_subset = false;   //!< T0 was built from a random subset of the points
   size_t collapses = 0;          //!< half-edge collapses done
   size_t flips = 0;              //!< edge flips done to make collapses possible (Sec. 3.3.1)
   size_t relocations = 0;        //!< vertex moves accepted (Sec. 3.4)

@@ -190,7 +190,6 @@ void Engine::build_initial_triangulation() {
   std::vector<int> chosen(n);
   std::iota(chosen.begin(), chosen.end(), 0);
   const size_t init = initial_point_count();
-  stats_.initial_subset = init < n;
   const bool subset = init < n;
   if (subset) {
     for (size_t i = 0; i < init; ++i) {
@@ -318,10 +317,9 @@ void Engine::refresh_record(int r) {
   Workspace& w = ws_[0];
   EdgeRecord& rec = records_[r];
   if (!rec.used) return;
-  w.collected.clear();
-  w.collected_src = -1;  // (no longer the points of a simulated star)
-  for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
-  const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size()));
+  w.edge_points.clear();
+  for (int s = rec.head; s >= 0; s = samples_[s].next) w.edge_points.push_back(s);
+  const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
   rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
 }
@@ -470,6 +468,23 @@ bool Engine::make_collapsible(Workspace& w, int src, int dst) {
   }
 }
 
+// Collects into w.collected the points of the edges in w.star_records, those of the star of
+// `src`, and returns those edges' cost. The points of the last call stand when it was for the
+// same src and the plan has not changed since (the half-edges of one vertex share its star);
+// src -1: collected afresh.
+double Engine::collect_points(Workspace& w, int src) {
+  if (src >= 0 && w.collected_src == src && w.collected_version == version_) return w.collected_cost;
+  w.collected.clear();
+  w.collected_cost = 0;
+  for (int r : w.star_records) {
+    w.collected_cost += records_[r].cost();
+    for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
+  }
+  w.collected_src = src;
+  w.collected_version = version_;
+  return w.collected_cost;
+}
+
 // Simulates the collapse of src onto dst: fills the work area and gives delta, the change of
 // the squared total cost. Returns false when the collapse is not possible or not within tolerance.
 bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
@@ -497,19 +512,7 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
     ++w.blocked;
     return false;
   }
-  // Their points and old cost: those of the last simulation when it had the same src and
-  // nothing changed since (the half-edges of one vertex share its star).
-  if (w.collected_src != src || w.collected_version != version_) {
-    w.collected.clear();
-    w.collected_cost = 0;
-    for (int r : w.star_records) {
-      w.collected_cost += records_[r].cost();
-      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
-    }
-    w.collected_src = src;
-    w.collected_version = version_;
-  }
-  const double old_cost = w.collected_cost;
+  const double old_cost = collect_points(w, src);
   // The new triangles: those the flips left outside, then the fan from dst.
   w.triangles.clear();
   for (const auto& t : w.flips) {
@@ -634,21 +637,18 @@ bool Engine::relocate(int v) {
   if (!optimal_position(v, target)) return false;
   const Point old = pos(v);
   const int k = static_cast<int>(w.star.ring.size());
-  w.collected.clear();
-  w.collected_src = -1;  // (no longer the points of a simulated star)
   w.region.clear();
-  double old_cost = 0;
+  w.star_records.clear();
   for (int i = 0; i < k; ++i) {
     FaceHandle f = w.star.faces[i];
     const int c = w.star.at[i];
     const int spoke = f->info()[Triangulation::cw(c)], ring = f->info()[c];
-    for (int r : {spoke, ring}) {
-      old_cost += records_[r].cost();
-      for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
-    }
+    w.star_records.push_back(spoke);
+    w.star_records.push_back(ring);
     w.region.push_back({v, w.star.ring[i]->info(), spoke});
     w.region.push_back({w.star.ring[i]->info(), w.star.ring[(i + 1) % k]->info(), ring});
   }
+  const double old_cost = collect_points(w, -1);
   // v*, then closer to v when the normal-cost optimum does not lower the whole cost (the
   // tangential part and the reassignment are not in the closed form).
   for (double step : {1.0, 0.5, 0.25}) {
@@ -902,10 +902,9 @@ Reconstruction Engine::extract(size_t target) {
   for (const EdgeRecord& rec : records_) {
     if (!rec.used) continue;
     if (rec.solid) {
-      w.collected.clear();
-      w.collected_src = -1;  // (no longer the points of a simulated star)
-      for (int s = rec.head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
-      const EdgeCost c = plan_edge(w, rec.a, rec.b, w.collected.data(), static_cast<int>(w.collected.size())).edge;
+      w.edge_points.clear();
+      for (int s = rec.head; s >= 0; s = samples_[s].next) w.edge_points.push_back(s);
+      const EdgeCost c = plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size())).edge;
       normal += c.normal;
       tangential += c.tangential;
       ResultEdge e;

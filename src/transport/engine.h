@@ -50,10 +50,11 @@ struct Workspace {
   std::vector<int> star_records;             // the star's spokes and ring edges
   std::vector<int> poly;                     // ring after flips
   std::vector<std::array<int, 3>> flips;     // triangles left outside by flips
-  std::vector<int> collected;                // samples to reassign
+  std::vector<int> collected;                // samples to reassign (collect_points)
   int collected_src = -1;                    // the vertex whose star they are (-1: none)
   uint64_t collected_version = 0;            // Engine::version_ when collected
   double collected_cost = 0;                 // the old cost of that star's edges
+  std::vector<int> edge_points;              // the samples of one edge
   std::vector<int> assign;                   // region edge of each collected sample
   std::vector<int> bucket;                   // collected samples grouped by region edge
   std::vector<RegionEdge> region;
@@ -87,6 +88,7 @@ private:
   void commit_region(Workspace& w);
 
   // --- collapse (Sec. 3.3, 3.3.1)
+  double collect_points(Workspace& w, int src);
   bool simulate_collapse(Workspace& w, int src, int dst, double& delta);
   void simulate_candidates();
   bool make_collapsible(Workspace& w, int src, int dst);
