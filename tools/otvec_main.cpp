@@ -266,7 +266,8 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   if (tidy) {
     otvec::TidyOptions to;
     to.min_width = image ? 1.0 : 0.0;
-    const std::span<const otvec::WeightedPoint> ink = image ? std::span<const otvec::WeightedPoint>(input.points) : std::span<const otvec::WeightedPoint>();
+    std::span<const otvec::WeightedPoint> ink;
+    if (image) ink = input.points;
     tidied = otvec::tidy_structure(res.result, to, ink);
     for (auto& level : res.levels) otvec::tidy_structure(level, to, ink);
   }

@@ -73,14 +73,16 @@ double blocking_distance(const Point& src, const Point& dst, const Point& a, con
   return std::abs(s) * std::sqrt(dx * dx + dy * dy);
 }
 
+// The threads of a run: those asked for, or the cores (at most 8).
+int thread_count(const ReconstructOptions& o) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<int>(o.threads > 0 ? o.threads : std::min(cores, 8u));
+}
+
 } // namespace
 
 Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOptions& options)
-    : opt_(options), rng_(options.seed) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = static_cast<int>(opt_.threads > 0 ? opt_.threads : std::min(cores, 8u));
-  ws_.resize(threads);
-  parallel_.start(threads);
+    : opt_(options), rng_(options.seed), ws_(thread_count(options)), parallel_(thread_count(options)) {
   input_points_ = points.size();
   if (points.empty()) throw InvalidInput("reconstruct: the point set is empty");
   if (opt_.target_vertices == 0 && !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0))

@@ -24,13 +24,8 @@ public:
   ParallelFor(const ParallelFor&) = delete;
   ParallelFor& operator=(const ParallelFor&) = delete;
 
+  // The pool's thread count (1: the caller alone); the workers start at the first run().
   int threads() const { return wanted_; }
-
-  // Asks for a pool of `threads` threads (1: the caller alone), started at the first run().
-  void start(int threads) {
-    stop();
-    wanted_ = std::max(1, threads);
-  }
 
   void run(int n, const Body& fn) {
     const int T = threads();
