@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace otvec {
@@ -103,31 +104,23 @@ private:
   void detach(int e, int v) { inc_[v].erase(std::find(inc_[v].begin(), inc_[v].end(), e)); }
 
   // Uniform grid of edges by bounding box (a superset: edges stay in cells they have left).
-  struct Cell { long long key; int edge; };
   long long key(int cx, int cy) const { return (static_cast<long long>(cx) << 32) ^ static_cast<unsigned>(cy); }
   int cx(double x) const { return static_cast<int>(std::floor((x - x0_) / cell_)); }
   int cy(double y) const { return static_cast<int>(std::floor((y - y0_) / cell_)); }
   void register_box(int e, Vec2 a, Vec2 b) {
     for (int y = cy(std::min(a.y, b.y)); y <= cy(std::max(a.y, b.y)); ++y)
-      for (int x = cx(std::min(a.x, b.x)); x <= cx(std::max(a.x, b.x)); ++x) cells_.push_back({key(x, y), e});
-    sorted_ = false;
+      for (int x = cx(std::min(a.x, b.x)); x <= cx(std::max(a.x, b.x)); ++x) cells_[key(x, y)].push_back(e);
   }
   void register_edge(int e) { register_box(e, pos(edge(e).a), pos(edge(e).b)); }
-  // Live edges whose cells meet the box around a and b grown by `margin`.
-  std::vector<int> edges_near(Vec2 a, Vec2 b, double margin) {
-    if (!sorted_) {
-      std::sort(cells_.begin(), cells_.end(), [](const Cell& p, const Cell& q) { return p.key < q.key || (p.key == q.key && p.edge < q.edge); });
-      sorted_ = true;
-    }
+  // Live edges whose cells meet the box around a and b grown by `margin`, in increasing order.
+  std::vector<int> edges_near(Vec2 a, Vec2 b, double margin) const {
     std::vector<int> out;
     for (int y = cy(std::min(a.y, b.y) - margin); y <= cy(std::max(a.y, b.y) + margin); ++y)
       for (int x = cx(std::min(a.x, b.x) - margin); x <= cx(std::max(a.x, b.x) + margin); ++x) {
-        const long long k = key(x, y);
-        auto it = std::lower_bound(cells_.begin(), cells_.end(), Cell{k, -1}, [](const Cell& p, const Cell& q) {
-          return p.key < q.key || (p.key == q.key && p.edge < q.edge);
-        });
-        for (; it != cells_.end() && it->key == k; ++it)
-          if (alive(it->edge)) out.push_back(it->edge);
+        const auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (int e : it->second)
+          if (alive(e)) out.push_back(e);
       }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -208,8 +201,7 @@ private:
   Reconstruction& r_;
   const TidyOptions& o_;
   std::vector<std::vector<int>> inc_;
-  std::vector<Cell> cells_;
-  bool sorted_ = false;
+  std::unordered_map<long long, std::vector<int>> cells_;
   double max_width_ = 0, x0_ = 0, y0_ = 0, cell_ = 1;
 };
 
