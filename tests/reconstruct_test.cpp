@@ -241,6 +241,31 @@ TEST(Reconstruct, AutomaticSubsetForLargeInputs) {
   EXPECT_EQ(tol.stats.initial_vertices, tol.stats.distinct_points);
 }
 
+// Stopping by tolerance on a large input, T0 is one point per grid cell (4 x tolerance
+// automatically): fewer vertices to collapse, every point keeping its mass, the same shape at
+// about the same cost.
+TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
+  const std::vector<Vec2> square = {{0, 0}, {30, 0}, {30, 30}, {0, 30}};
+  auto points = sample_polyline(square, true, 6000);
+  add_noise(points, 0.03, 17);
+  ReconstructOptions o;
+  o.tolerance = 0.25;
+  o.init_cell_min_points = 1000;
+  const ReconstructResult grid = reconstruct(points, o);
+  EXPECT_LT(grid.stats.initial_vertices, grid.stats.distinct_points / 10);  // cells of 1 along 120 units
+  EXPECT_GT(grid.stats.initial_vertices, 100u);
+  EXPECT_NEAR(result_mass(grid.result), 6000.0, 1e-9 * 6000);
+  EXPECT_LT(worst_corner_error(grid.result, square), 0.3);
+  for (const ResultEdge& e : grid.result.edges) EXPECT_LE(std::sqrt(e.normal / e.mass), 0.25 + 1e-9);
+  o.init_cell = -1;  // never: all points
+  const ReconstructResult all = reconstruct(points, o);
+  EXPECT_EQ(all.stats.initial_vertices, all.stats.distinct_points);
+  EXPECT_LT(grid.result.cost, 1.1 * all.result.cost);
+  o.init_cell = 0;
+  o.init_cell_min_points = 200000;  // the default: this input is small, all points
+  EXPECT_EQ(reconstruct(points, o).stats.initial_vertices, all.stats.distinct_points);
+}
+
 // Simulations run on several threads, and the result is the same for any thread count, in both
 // queues and with a tolerance.
 TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {

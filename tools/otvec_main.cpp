@@ -59,6 +59,7 @@ struct Settings {
   size_t relocation = 100;
   size_t sample = 10;
   size_t init_points = 0;
+  double init_cell = 0;
   double relevance = -1;
   double component_relevance = -1;
   uint64_t seed = 1;
@@ -222,6 +223,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   eo.relocation_steps = s.relocation;
   eo.sample_size = s.sample;
   eo.init_points = s.init_points;
+  eo.init_cell = s.init_cell;
   eo.seed = s.seed;
   eo.threads = s.threads;
   eo.keep_triangulation = s.debug_layer;
@@ -340,6 +342,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["relocations"] = res.stats.relocations;
   j["blocked_collapses"] = res.stats.blocked;
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
+  j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
   if (tidy) j["tidy"] = {{"snapped", tidied.snapped}, {"merged", tidied.merged}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"specks", tidied.specks}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -391,6 +394,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->group(eng);
   app.add_option("--relocation", s.relocation, "relocate vertices during the last N collapses")->capture_default_str()->group(eng);
   app.add_option("--sample", s.sample, "multiple-choice sample size (0: exhaustive queue)")->capture_default_str()->group(eng);
+  app.add_option("--init-cell", s.init_cell, "build the first triangulation from one point per grid cell of side C, all points keeping their mass (default: 4x --tolerance when stopping by tolerance on more than 200,000 distinct points; -1: all points)")->group(eng);
   app.add_option("--init-points", s.init_points, "build the first triangulation from N random points, all keeping their mass (default: all points; with -n on a large input, 20 per vertex, at least 20,000)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
   app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "

@@ -37,6 +37,12 @@ struct ReconstructOptions {
   size_t init_points = 0;
   size_t init_per_vertex = 20;     //!< automatic T0: this many points per vertex asked for; 0: always all points
   size_t init_min = 20000;         //!< automatic T0: never fewer points than this
+  //! Build T0 from one point per grid cell of this side (the one nearest the cell's mass
+  //! centroid; all points keep their mass). 0: automatic, that is 4 x tolerance when stopping by
+  //! tolerance (no vertex target) on more than init_cell_min_points distinct points, else all
+  //! points; negative: never. Not used with init_points or an automatic random subset.
+  double init_cell = 0;
+  size_t init_cell_min_points = 200000; //!< automatic grid T0: only on inputs of more distinct points
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
   double component_relevance = 0;  //!< drop connected groups of edges none of which reaches this relevance; 0: keep
   WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band
@@ -100,6 +106,7 @@ struct ReconstructStats {
   size_t simulations = 0;        //!< collapses simulated
   size_t blocked = 0;            //!< simulated collapses that flips could not make valid
   size_t tolerance_rejections = 0; //!< simulated collapses rejected by the tolerance
+  size_t known_failures = 0;     //!< collapses not simulated again: they failed and nothing near them changed since
   double seconds_triangulate = 0;  //!< Delaunay and the initial plan
   double seconds_simplify = 0;     //!< the collapse loop, relocation included
   double seconds_extract = 0;      //!< building the results

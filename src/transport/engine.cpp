@@ -28,6 +28,10 @@
 #include <stdexcept>
 #include <thread>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace otvec::detail {
 
 namespace {
@@ -176,6 +180,50 @@ size_t Engine::initial_point_count() const {
   return std::min(n, std::max(opt_.init_min, opt_.init_per_vertex * largest));
 }
 
+// The grid cell of T0 when stopping by tolerance: the one asked for, or on a large input four
+// times the tolerance (a vertex every few tolerances along a line is as good a start as every
+// point: the collapses remove the others and relocation places corners; on the 4000 x 3000
+// benchmark page, 1.05 M points, it leaves the cost unchanged and takes a third of the time).
+double Engine::initial_cell() const {
+  if (opt_.init_cell != 0) return opt_.init_cell;
+  if (opt_.target_vertices > 0 || !(opt_.tolerance > 0) || samples_.size() <= opt_.init_cell_min_points) return 0;
+  return 4 * opt_.tolerance;
+}
+
+// One point per occupied grid cell of side c: the one nearest the mass centroid of the cell's
+// points, in increasing index order.
+std::vector<int> Engine::cell_representatives(double c) const {
+  const size_t n = samples_.size();
+  std::vector<std::pair<uint64_t, int>> keyed(n);
+  for (size_t s = 0; s < n; ++s) {
+    const auto cx = static_cast<int64_t>(std::floor(samples_[s].x / c)) + (int64_t{1} << 31);
+    const auto cy = static_cast<int64_t>(std::floor(samples_[s].y / c)) + (int64_t{1} << 31);
+    keyed[s] = {(static_cast<uint64_t>(cx) << 32) | static_cast<uint64_t>(cy & 0xffffffff), static_cast<int>(s)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> chosen;
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    double m = 0, x = 0, y = 0;
+    for (; j < n && keyed[j].first == keyed[i].first; ++j) {
+      const Sample& s = samples_[keyed[j].second];
+      m += s.m; x += s.m * s.x; y += s.m * s.y;
+    }
+    if (m > 0) { x /= m; y /= m; }
+    int best = keyed[i].second;
+    double best_d = kInf;
+    for (size_t k = i; k < j; ++k) {
+      const Sample& s = samples_[keyed[k].second];
+      const double d = (s.x - x) * (s.x - x) + (s.y - y) * (s.y - y);
+      if (d < best_d) { best_d = d; best = keyed[k].second; }
+    }
+    chosen.push_back(best);
+    i = j;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 void Engine::build_initial_triangulation() {
   const size_t n = samples_.size();
   double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
@@ -192,15 +240,17 @@ void Engine::build_initial_triangulation() {
   std::vector<int> chosen(n);
   std::iota(chosen.begin(), chosen.end(), 0);
   const size_t init = initial_point_count();
-  const bool subset = init < n;
-  if (subset) {
+  if (init < n) {
     for (size_t i = 0; i < init; ++i) {
       std::uniform_int_distribution<size_t> pick(i, n - 1);
       std::swap(chosen[i], chosen[pick(rng_)]);
     }
     chosen.resize(init);
     std::sort(chosen.begin(), chosen.end());
+  } else if (const double cell = initial_cell(); cell > 0) {
+    chosen = cell_representatives(cell);
   }
+  const bool subset = chosen.size() < n;
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(chosen.size() + 4);
   for (int i = 0; i < 4; ++i) sites.push_back({corners[i], i});
@@ -270,6 +320,10 @@ void Engine::build_initial_triangulation() {
   }
   for (size_t r = 0; r < records_.size(); ++r) refresh_record(static_cast<int>(r));
   stamp_.assign(nv, 0);
+  changed_at_.assign(nv, 0);
+  failed_at_.assign(nv, 0);
+  failed_mask_.assign(nv, 0);
+  relocation_failed_at_.assign(nv, 0);
   best_target_.assign(nv, -1);
   dirty_.assign(nv, 0);
 }
@@ -324,6 +378,39 @@ void Engine::refresh_record(int r) {
   const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
   rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
+  rec.tolerable = tolerable(plan);
+}
+
+// For the points (xs[k], ys[k]), k < n: where segment g is nearer than bd[k], bd[k] becomes the
+// squared distance to it and bi[k] its index i (two points at a time where SSE2 is there; the
+// same arithmetic either way, so the same results).
+static void keep_nearer(const Workspace::SegmentData& g, int64_t i, const double* __restrict xs, const double* __restrict ys,
+                 int n, double* __restrict bd, int64_t* __restrict bi) {
+  int k = 0;
+#ifdef __SSE2__
+  const __m128d ax = _mm_set1_pd(g.ax), ay = _mm_set1_pd(g.ay), ex = _mm_set1_pd(g.ex), ey = _mm_set1_pd(g.ey);
+  const __m128d il = _mm_set1_pd(g.inv_len2), zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+  const __m128i index = _mm_set1_epi64x(i);
+  for (; k + 2 <= n; k += 2) {
+    const __m128d qx = _mm_sub_pd(_mm_loadu_pd(xs + k), ax), qy = _mm_sub_pd(_mm_loadu_pd(ys + k), ay);
+    __m128d u = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(qx, ex), _mm_mul_pd(qy, ey)), il);
+    u = _mm_min_pd(_mm_max_pd(u, zero), one);
+    const __m128d dx = _mm_sub_pd(qx, _mm_mul_pd(u, ex)), dy = _mm_sub_pd(qy, _mm_mul_pd(u, ey));
+    const __m128d d = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+    const __m128d old = _mm_loadu_pd(bd + k);
+    const __m128i closer = _mm_castpd_si128(_mm_cmplt_pd(d, old));
+    const __m128i was = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bi + k));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(bi + k), _mm_or_si128(_mm_and_si128(closer, index), _mm_andnot_si128(closer, was)));
+    _mm_storeu_pd(bd + k, _mm_min_pd(d, old));
+  }
+#endif
+  for (; k < n; ++k) {
+    const double qx = xs[k] - g.ax, qy = ys[k] - g.ay;
+    const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
+    const double dx = qx - u * g.ex, dy = qy - u * g.ey;
+    const double d = dx * dx + dy * dy;
+    if (d < bd[k]) { bd[k] = d; bi[k] = i; }
+  }
 }
 
 // Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
@@ -345,28 +432,29 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
       w.segments.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
   }
-  for (RegionEdge& e : w.region) { e.count = 0; e.mass = 0; e.bound = 0; }
+  for (RegionEdge& e : w.region) {
+    e.count = 0; e.mass = 0; e.bound = 0;
+    e.kept = e.record >= 0 && e.a != w.moved && e.b != w.moved;
+  }
+  // Segment by segment, each point keeping the nearest so far (the first of equals): the
+  // inner loop runs over the points' coordinates side by side.
+  w.best_d.assign(ns, kInf);
+  w.best_segment.assign(ns, 0);
+  double* __restrict bd = w.best_d.data();
+  int64_t* __restrict bi = w.best_segment.data();
+  const double* __restrict xs = w.collected_x.data();
+  const double* __restrict ys = w.collected_y.data();
+  for (int i = 0; i < static_cast<int>(w.segments.size()); ++i) keep_nearer(w.segments[i], i, xs, ys, ns, bd, bi);
   for (int k = 0; k < ns; ++k) {
-    const Sample& s = samples_[w.collected[k]];
-    int best = -1;
-    double best_d = kInf;
-    for (const Workspace::SegmentData& g : w.segments) {
-      const double qx = s.x - g.ax, qy = s.y - g.ay;
-      const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
-      const double dx = qx - u * g.ex, dy = qy - u * g.ey;
-      const double d = dx * dx + dy * dy;
-      if (d < best_d) {
-        best_d = d;
-        best = g.edge;
-      }
-    }
+    const int best = w.segments[bi[k]].edge;
     w.assign[k] = best;
     RegionEdge& e = w.region[best];
+    const double m = samples_[w.collected[k]].m;
     e.count++;
-    e.mass += s.m;
-    e.bound += s.m * best_d;
+    e.mass += m;
+    e.bound += m * bd[k];
   }
-  const double tn2 = opt_.tolerance * opt_.tolerance, tt2 = opt_.tangential_tolerance * opt_.tangential_tolerance;
+  const double tn2 = opt_.tolerance * opt_.tolerance;
   // Without bands, an edge's normal cost is its points' squared distances to the segment, and
   // sending them to the endpoints costs no less: a region that breaks the normal tolerance is
   // known before any edge is planned.
@@ -378,43 +466,67 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
       }
   }
   int first = 0;
-  for (RegionEdge& e : w.region) { e.first = first; first += e.count; e.count = 0; }
+  for (RegionEdge& e : w.region) {
+    if (e.kept && e.count != records_[e.record].count) e.kept = false;
+    e.first = first; first += e.count; e.count = 0;
+  }
   w.bucket.resize(ns);
   for (int k = 0; k < ns; ++k) {
     RegionEdge& e = w.region[w.assign[k]];
     w.bucket[e.first + e.count++] = w.collected[k];
   }
+  // An edge that keeps its endpoints and exactly its points keeps its plan (and its tolerance
+  // test); the others are planned.
+  for (int k = 0; k < ns; ++k) {
+    RegionEdge& e = w.region[w.assign[k]];
+    if (e.record != w.collected_record[k]) e.kept = false;
+  }
   double total = 0;
   within_tolerance = true;
   for (RegionEdge& e : w.region) {
+    if (e.kept) {
+      const EdgeRecord& rec = records_[e.record];
+      total += rec.cost();
+      within_tolerance = within_tolerance && rec.tolerable;
+      continue;
+    }
     e.plan = plan_edge(w, e.a, e.b, w.bucket.data() + e.first, e.count);
+    e.tolerable = tolerable(e.plan);
     total += e.plan.cost();
-    if (e.count == 0) continue;
-    const double m = e.plan.edge.mass;
-    if (tn2 > 0) {
-      // Within the tolerance beyond the ink's own half-width (0 without the width model).
-      const double allowed = opt_.tolerance + 0.5 * e.plan.edge.width;  // (width 0 but for a band model)
-      const double normal = e.plan.solid ? e.plan.edge.normal : e.plan.endpoint_cost;
-      if (normal > allowed * allowed * m) within_tolerance = false;
-    }
-    if (tt2 > 0 && e.plan.solid) {
-      const double allowed = opt_.tangential_tolerance + 0.5 * e.plan.edge.width;
-      if (e.plan.edge.tangential > allowed * allowed * m) within_tolerance = false;
-    }
+    within_tolerance = within_tolerance && e.tolerable;
   }
   return total;
+}
+
+// Whether an edge's plan keeps the tolerances: the RMS normal (and, for a solid edge, tangential)
+// distance of its points within the tolerance beyond the ink's own half-width (0 but for a band).
+bool Engine::tolerable(const EdgePlan& plan) const {
+  const double m = plan.edge.mass;
+  if (!(m > 0)) return true;
+  if (opt_.tolerance > 0) {
+    const double allowed = opt_.tolerance + 0.5 * plan.edge.width;
+    const double normal = plan.solid ? plan.edge.normal : plan.endpoint_cost;
+    if (normal > allowed * allowed * m) return false;
+  }
+  if (opt_.tangential_tolerance > 0 && plan.solid) {
+    const double allowed = opt_.tangential_tolerance + 0.5 * plan.edge.width;
+    if (plan.edge.tangential > allowed * allowed * m) return false;
+  }
+  return true;
 }
 
 // Writes the evaluated region into the records (each region edge must have one by now).
 void Engine::commit_region(Workspace& w) {
   ++version_;
   for (RegionEdge& e : w.region) {
+    if (e.kept) continue;
     EdgeRecord& rec = records_[e.record];
     rec.head = -1;
     rec.count = 0;
     for (int k = 0; k < e.count; ++k) assign_to_record(w.bucket[e.first + k], e.record);
     rec.squared_cost = e.plan.cost();
     rec.solid = e.plan.solid;
+    rec.tolerable = e.tolerable;
   }
 }
 
@@ -477,10 +589,18 @@ bool Engine::make_collapsible(Workspace& w, int src, int dst) {
 double Engine::collect_points(Workspace& w, int src) {
   if (src >= 0 && w.collected_src == src && w.collected_version == version_) return w.collected_cost;
   w.collected.clear();
+  w.collected_record.clear();
+  w.collected_x.clear();
+  w.collected_y.clear();
   w.collected_cost = 0;
   for (int r : w.star_records) {
     w.collected_cost += records_[r].cost();
-    for (int s = records_[r].head; s >= 0; s = samples_[s].next) w.collected.push_back(s);
+    for (int s = records_[r].head; s >= 0; s = samples_[s].next) {
+      w.collected.push_back(s);
+      w.collected_record.push_back(r);
+      w.collected_x.push_back(samples_[s].x);
+      w.collected_y.push_back(samples_[s].y);
+    }
   }
   w.collected_src = src;
   w.collected_version = version_;
@@ -514,6 +634,7 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
     ++w.blocked;
     return false;
   }
+  w.moved = -1;
   const double old_cost = collect_points(w, src);
   // The new triangles: those the flips left outside, then the fan from dst.
   w.triangles.clear();
@@ -541,9 +662,17 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
 // Simulates every collapse of candidates_, on several threads when stars hold enough points to
 // pay for it. The results do not depend on the thread count.
 void Engine::simulate_candidates() {
-  const int n = static_cast<int>(candidates_.size());
-  auto one = [this](int i, int t) {
+  // Those that failed before with nothing changed near them fail again: not simulated.
+  todo_.clear();
+  for (int i = 0; i < static_cast<int>(candidates_.size()); ++i) {
     Candidate& c = candidates_[i];
+    c.ok = false;
+    if (known_to_fail(c.src, c.ring_index)) ++stats_.known_failures;
+    else todo_.push_back(i);
+  }
+  const int n = static_cast<int>(todo_.size());
+  auto one = [this](int i, int t) {
+    Candidate& c = candidates_[todo_[i]];
     c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
   };
   // About four edges' points are reassigned per simulation.
@@ -553,6 +682,25 @@ void Engine::simulate_candidates() {
   } else {
     for (int i = 0; i < n; ++i) one(i, 0);
   }
+  for (int i : todo_)
+    if (!candidates_[i].ok) remember_failure(candidates_[i].src, candidates_[i].ring_index);
+}
+
+// The vertices in affected_ have a new neighbourhood: their remembered failures are void.
+void Engine::mark_affected_changed() {
+  ++epoch_;
+  for (int v : affected_) changed_at_[v] = epoch_;
+}
+
+bool Engine::known_to_fail(int src, int ring_index) const {
+  return ring_index < 64 && failed_at_[src] >= changed_at_[src] && ((failed_mask_[src] >> ring_index) & 1);
+}
+
+void Engine::remember_failure(int src, int ring_index) {
+  if (ring_index >= 64) return;
+  if (failed_at_[src] < changed_at_[src]) failed_mask_[src] = 0;
+  failed_at_[src] = epoch_;
+  failed_mask_[src] |= uint64_t{1} << ring_index;
 }
 
 bool Engine::apply_collapse(int src, int dst) {
@@ -562,6 +710,7 @@ bool Engine::apply_collapse(int src, int dst) {
   // Before the star goes: the vertices whose best collapse this may change (Fig. 3.4, right),
   // that is dst, the ring, and the vertices beyond the ring edges; and the old spokes' records.
   collect_affected(src);
+  mark_affected_changed();
   dead_records_.clear();
   for (size_t i = 0; i < w.star.faces.size(); ++i)
     dead_records_.push_back(w.star.faces[i]->info()[Triangulation::cw(w.star.at[i])]);
@@ -650,6 +799,7 @@ bool Engine::relocate(int v) {
     w.region.push_back({v, w.star.ring[i]->info(), spoke});
     w.region.push_back({w.star.ring[i]->info(), w.star.ring[(i + 1) % k]->info(), ring});
   }
+  w.moved = v;
   const double old_cost = collect_points(w, -1);
   // v*, then closer to v when the normal-cost optimum does not lower the whole cost (the
   // tangential part and the reassignment are not in the closed form).
@@ -665,6 +815,8 @@ bool Engine::relocate(int v) {
     const double new_cost = evaluate_region(w, ok);
     if (ok && new_cost < old_cost) {
       commit_region(w);
+      collect_affected(v);
+      mark_affected_changed();
       ++stats_.relocations;
       return true;
     }
@@ -676,7 +828,7 @@ bool Engine::relocate(int v) {
 // --- Queues (Sec. 3.3 and 3.6.2) ---------------------------------------------------------------
 
 // A random half-edge from an alive vertex to a neighbour that is not a pin.
-bool Engine::pick_random(int& src, int& dst) {
+bool Engine::pick_random(int& src, int& dst, int& ring_index) {
   if (dense_.empty()) return false;
   Workspace& w = ws_[0];
   for (int tries = 0; tries < 8; ++tries) {
@@ -684,7 +836,8 @@ bool Engine::pick_random(int& src, int& dst) {
     src = dense_[pv(rng_)];
     collect_star(vh_[src], w.star);
     std::uniform_int_distribution<size_t> pn(0, w.star.ring.size() - 1);
-    dst = w.star.ring[pn(rng_)]->info();
+    ring_index = static_cast<int>(pn(rng_));
+    dst = w.star.ring[ring_index]->info();
     if (!is_pin(dst)) return true;
   }
   return false;
@@ -707,8 +860,8 @@ void Engine::update_vertex(int v) {
   Star& star = ws_[0].star;
   collect_star(vh_[v], star);
   candidates_.clear();
-  for (VertexHandle u : star.ring)
-    if (!is_pin(u->info())) candidates_.push_back({v, u->info(), 0, false});
+  for (int i = 0; i < static_cast<int>(star.ring.size()); ++i)
+    if (!is_pin(star.ring[i]->info())) candidates_.push_back({v, star.ring[i]->info(), i, 0, false});
   simulate_candidates();
   double best = kInf;
   int best_w = -1;
@@ -801,8 +954,8 @@ ReconstructResult Engine::run() {
     if (!exhaustive_) {
       candidates_.clear();
       for (size_t s = 0; s < opt_.sample_size; ++s) {
-        int u, w;
-        if (pick_random(u, w)) candidates_.push_back({u, w, 0, false});
+        int u, w, i;
+        if (pick_random(u, w, i)) candidates_.push_back({u, w, i, 0, false});
       }
       simulate_candidates();
       double best = kInf;
@@ -837,8 +990,7 @@ ReconstructResult Engine::run() {
     if (relocation_active()) {
       for (int v : ring_ids) {
         if (relocate(v) && exhaustive_) {
-          collect_affected(v);
-          todo.assign(affected_.begin(), affected_.end());
+          todo.assign(affected_.begin(), affected_.end());  // relocate collected them
           for (int u : todo) touch(u);
         }
       }
@@ -855,7 +1007,12 @@ ReconstructResult Engine::run() {
   if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
     for (size_t round = 0; round < opt_.final_relocation_rounds; ++round) {
       size_t moved = 0;
-      for (int v : std::vector<int>(dense_)) moved += relocate(v) ? 1 : 0;
+      for (int v : std::vector<int>(dense_)) {
+        // A vertex that stayed put last time stays put while its neighbourhood is the same.
+        if (relocation_failed_at_[v] > changed_at_[v]) continue;
+        if (relocate(v)) ++moved;
+        else relocation_failed_at_[v] = epoch_ + 1;
+      }
       if (moved == 0) break;
     }
   }

@@ -30,6 +30,7 @@ struct EdgeRecord {
   double squared_cost = 0;  // of the chosen plan
   bool solid = false;
   bool used = false;
+  bool tolerable = true;  // its plan keeps the tolerances
   double cost() const { return squared_cost; }
 };
 
@@ -41,7 +42,9 @@ struct RegionEdge {
   int count = 0;
   double mass = 0;   // of those samples
   double bound = 0;  // sum of mass times squared distance to the segment
-  EdgePlan plan = {};
+  bool kept = false; // keeps its record's endpoints and points, hence its plan
+  EdgePlan plan = {};  // (when not kept)
+  bool tolerable = true;
 };
 
 // The work area of one simulation (no allocation once warmed up); one per thread.
@@ -51,6 +54,11 @@ struct Workspace {
   std::vector<int> poly;                     // ring after flips
   std::vector<std::array<int, 3>> flips;     // triangles left outside by flips
   std::vector<int> collected;                // samples to reassign (collect_points)
+  std::vector<int> collected_record;         // the record each came from
+  std::vector<double> collected_x, collected_y;  // their coordinates
+  int moved = -1;                            // the vertex a relocation moves (-1: none)
+  std::vector<double> best_d;                // per collected sample: squared distance to the nearest segment so far
+  std::vector<int64_t> best_segment;         // and that segment (as wide as a double, for vector selects)
   int collected_src = -1;                    // the vertex whose star they are (-1: none)
   uint64_t collected_version = 0;            // Engine::version_ when collected
   double collected_cost = 0;                 // the old cost of that star's edges
@@ -76,6 +84,8 @@ public:
 private:
   // --- set-up (Sec. 3.2, 3.6.1)
   size_t initial_point_count() const;
+  double initial_cell() const;
+  std::vector<int> cell_representatives(double c) const;
   void build_initial_triangulation();
   int new_record(int a, int b);
   void free_record(int r);
@@ -85,6 +95,7 @@ private:
   // --- costs of one edge, and of a region (Sec. 2.3-2.4)
   EdgePlan plan_edge(Workspace& w, int a, int b, const int* samples, int n);
   double evaluate_region(Workspace& w, bool& within_tolerance);
+  bool tolerable(const EdgePlan& plan) const;
   void commit_region(Workspace& w);
 
   // --- collapse (Sec. 3.3, 3.3.1)
@@ -99,7 +110,7 @@ private:
   bool optimal_position(int v, Vec2& out);
 
   // --- queues (Sec. 3.3, 3.6.2)
-  bool pick_random(int& src, int& dst);
+  bool pick_random(int& src, int& dst, int& ring_index);
   void update_vertex(int v);
   void touch(int v);
   void collect_affected(int center_or_minus1);
@@ -138,10 +149,19 @@ private:
   ParallelFor parallel_;
   uint64_t version_ = 0;          // counts the changes of the plan (commits)
   std::vector<int> affected_;
+  std::vector<int> todo_;         // candidates to simulate
   std::vector<int> dead_records_;
   std::vector<unsigned> stamp_;
   unsigned stamp_now_ = 0;
-  struct Candidate { int src, dst; double delta; bool ok; };
+  // Failed collapses, remembered until their vertex's neighbourhood changes: by vertex, the epoch
+  // of its last change, and the ring positions (< 64) whose collapse failed since.
+  uint64_t epoch_ = 0;
+  std::vector<uint64_t> changed_at_, failed_at_, failed_mask_;
+  std::vector<uint64_t> relocation_failed_at_;  // 1 + the epoch of the last failed relocation, 0: none
+  void mark_affected_changed();
+  bool known_to_fail(int src, int ring_index) const;
+  void remember_failure(int src, int ring_index);
+  struct Candidate { int src, dst, ring_index; double delta; bool ok; };
   std::vector<Candidate> candidates_;
 
   ReconstructStats stats_;
