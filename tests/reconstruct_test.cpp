@@ -157,6 +157,28 @@ TEST(Reconstruct, SameSeedSameResult) {
   }
   EXPECT_EQ(a.result.cost, b.result.cost);
   EXPECT_EQ(a.result.edges.size(), b.result.edges.size());
+  // Also with a tolerance on a larger input, to the bit and in the same order (edges, and the
+  // triangulation's ghost edges), however the triangulations happen to lie in memory.
+  auto more = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 6000);
+  add_noise(more, 0.2, 13);
+  ReconstructOptions o;
+  o.tolerance = 0.25;
+  o.keep_triangulation = true;
+  std::vector<Reconstruction> runs;
+  for (int k = 0; k < 3; ++k) runs.push_back(reconstruct(more, o).result);
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_EQ(runs[0].cost, runs[k].cost);
+    ASSERT_EQ(runs[0].edges.size(), runs[k].edges.size());
+    for (size_t i = 0; i < runs[0].edges.size(); ++i) {
+      EXPECT_EQ(runs[0].edges[i].a, runs[k].edges[i].a);
+      EXPECT_EQ(runs[0].edges[i].b, runs[k].edges[i].b);
+    }
+    ASSERT_EQ(runs[0].ghost_edges.size(), runs[k].ghost_edges.size());
+    size_t same = 0;
+    for (size_t i = 0; i < runs[0].ghost_edges.size(); ++i)
+      same += runs[0].ghost_edges[i].a.x == runs[k].ghost_edges[i].a.x && runs[0].ghost_edges[i].b.y == runs[k].ghost_edges[i].b.y;
+    EXPECT_EQ(same, runs[0].ghost_edges.size());
+  }
 }
 
 // Levels of detail: one run, results at each count, coarser ones costlier.

@@ -271,18 +271,22 @@ void Engine::build_initial_triangulation() {
   }
   stats_.initial_vertices = nv - 4;
 
-  // One record per finite edge, referenced from both of its faces.
+  // One record per finite edge, referenced from both of its faces, numbered in the order of the
+  // faces (CGAL's edge iterator picks each edge's face by comparing addresses, which would make
+  // the numbering, and with it sums over records, differ from run to run).
   records_.clear();
   records_.reserve(3 * nv);
   for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info() = {-1, -1, -1};
-  for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
-    FaceHandle f = e->first;
-    const int i = e->second;
-    const int a = f->vertex(Triangulation::ccw(i))->info(), b = f->vertex(Triangulation::cw(i))->info();
-    const int r = new_record(a, b);
-    f->info()[i] = r;
-    FaceHandle g = f->neighbor(i);
-    g->info()[g->index(f)] = r;
+  for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      if (f->info()[i] >= 0) continue;
+      const VertexHandle va = f->vertex(Triangulation::ccw(i)), vb = f->vertex(Triangulation::cw(i));
+      if (dt_.is_infinite(va) || dt_.is_infinite(vb)) continue;
+      const int r = new_record(va->info(), vb->info());
+      f->info()[i] = r;
+      FaceHandle g = f->neighbor(i);
+      g->info()[g->index(f)] = r;
+    }
   }
 
   // The initial plan: each point of T0 on its own vertex, at cost zero (through an incident
@@ -1102,11 +1106,10 @@ Reconstruction Engine::extract(size_t target) {
   res.cost = std::sqrt(normal + tangential);
   res.complete = dense_.size() <= target || target == 0;
   if (opt_.keep_triangulation) {
-    for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
-      const int r = e->first->info()[e->second];
-      if (r >= 0 && records_[r].solid) continue;
-      const Point a = e->first->vertex(Triangulation::ccw(e->second))->point();
-      const Point b = e->first->vertex(Triangulation::cw(e->second))->point();
+    // Every finite edge carries a record: in record order (not CGAL's address-dependent one).
+    for (const EdgeRecord& rec : records_) {
+      if (!rec.used || rec.solid) continue;
+      const Point a = pos(rec.a), b = pos(rec.b);
       res.ghost_edges.push_back({{a.x(), a.y()}, {b.x(), b.y()}});
     }
   }
