@@ -54,6 +54,14 @@ struct EdgePlan {
 //! Squared vertex cost, Eq. 2.3: sum of m_i |p_i - v|^2.
 double vertex_cost(std::span<const WeightedPoint> points, Vec2 v);
 
+//! The segment (a, b) prepared for projecting many points onto it.
+struct EdgeFrame {
+  EdgeFrame(Vec2 a, Vec2 b);                      //!< the frame of segment (a, b)
+  EdgeSample project(const WeightedPoint& p) const; //!< p's clamped projection and signed distance
+  Vec2 a, b;
+  double ex, ey, len, inv_len2, inv_len;
+};
+
 //! Projects one point onto the segment (a, b), clamped to it.
 EdgeSample project_onto_edge(Vec2 a, Vec2 b, const WeightedPoint& p);
 

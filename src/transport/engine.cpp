@@ -341,7 +341,7 @@ EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
     w.edge_samples.resize(2 * n);
     w.atoms.resize(2 * n);
   }
-  const Vec2 va{pa.x(), pa.y()}, vb{pb.x(), pb.y()};
+  const EdgeFrame frame({pa.x(), pa.y()}, {pb.x(), pb.y()});
   double endpoint = 0, mass = 0, wm = 0;
   for (int k = 0; k < n; ++k) {
     const Sample& s = samples_[list[k]];
@@ -350,7 +350,7 @@ EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
     const double da = a_ok ? distance2(s.x, s.y, pa) : kInf;
     const double db = b_ok ? distance2(s.x, s.y, pb) : kInf;
     endpoint += s.m * std::min(da, db);
-    if (a_ok && b_ok) w.edge_samples[k] = project_onto_edge(va, vb, WeightedPoint{s.x, s.y, s.m});
+    if (a_ok && b_ok) w.edge_samples[k] = frame.project(WeightedPoint{s.x, s.y, s.m});
   }
   if (!(a_ok && b_ok)) {
     EdgePlan plan;
@@ -359,7 +359,7 @@ EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
     plan.solid = false;
     return plan;
   }
-  const double len = std::sqrt(CGAL::to_double(CGAL::squared_distance(pa, pb)));
+  const double len = frame.len;
   // Width-aware transport: the stroke width of the edge's points (with some slack), or the free
   // range [0, max_width] for points without one.
   const double ink_width = mass > 0 ? wm / mass : 0;

@@ -16,20 +16,24 @@ double vertex_cost(std::span<const WeightedPoint> points, Vec2 v) {
   return c;
 }
 
-EdgeSample project_onto_edge(Vec2 a, Vec2 b, const WeightedPoint& p) {
-  const double ex = b.x - a.x, ey = b.y - a.y;
+EdgeFrame::EdgeFrame(Vec2 a_, Vec2 b_) : a(a_), b(b_), ex(b_.x - a_.x), ey(b_.y - a_.y) {
   const double len2 = ex * ex + ey * ey;
+  len = std::sqrt(len2);
+  inv_len2 = len2 > 0 ? 1 / len2 : 0;
+  inv_len = len2 > 0 ? 1 / len : 0;
+}
+
+EdgeSample EdgeFrame::project(const WeightedPoint& p) const {
   const double px = p.x - a.x, py = p.y - a.y;
   EdgeSample s;
   s.m = p.mass;
-  if (len2 <= 0) {
+  if (!(len > 0)) {
     s.t = 0;
     s.d = std::sqrt(px * px + py * py);
     return s;
   }
-  const double len = std::sqrt(len2);
-  const double u = (px * ex + py * ey) / len2;  // barycentric coordinate along a->b
-  const double cross = (ex * py - ey * px) / len;  // signed distance to the line
+  const double u = (px * ex + py * ey) * inv_len2;  // barycentric coordinate along a->b
+  const double cross = (ex * py - ey * px) * inv_len;  // signed distance to the line
   if (u <= 0) {
     s.t = 0;
     s.d = std::copysign(std::sqrt(px * px + py * py), cross);
@@ -44,6 +48,8 @@ EdgeSample project_onto_edge(Vec2 a, Vec2 b, const WeightedPoint& p) {
   return s;
 }
 
+EdgeSample project_onto_edge(Vec2 a, Vec2 b, const WeightedPoint& p) { return EdgeFrame(a, b).project(p); }
+
 // With s_i = (mass before atom i + m_i / 2) / M the bin centre of atom i sits at
 // W (s_i - 1/2) = W a_i, and its bin has length l_i = W m_i / M. So
 //   C(W) = sum m_i (l_i^2 / 12 + (x_i - W a_i)^2)
@@ -55,12 +61,13 @@ double uniform_transport_1d(std::span<const Atom1d> sorted, double width) {
   double total = 0;
   for (const Atom1d& a : sorted) total += a.m;
   if (total <= 0) return 0;
+  const double per_mass = width / total;
   double before = 0, c = 0;
   for (const Atom1d& a : sorted) {
-    const double l = width * a.m / total;
-    const double centre = width * ((before + 0.5 * a.m) / total - 0.5);
+    const double l = per_mass * a.m;
+    const double centre = per_mass * (before + 0.5 * a.m) - 0.5 * width;
     const double off = a.x - centre;
-    c += a.m * (l * l / 12.0 + off * off);
+    c += a.m * (l * l * (1.0 / 12) + off * off);
     before += a.m;
   }
   return c;
