@@ -286,6 +286,14 @@ TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
   o.init_cell = 0;
   o.init_cell_min_points = 200000;  // the default: this input is small, all points
   EXPECT_EQ(reconstruct(points, o).stats.initial_vertices, all.stats.distinct_points);
+  // A cell far smaller than the coordinates allow (cell indices beyond 32 bits) still works.
+  std::vector<WeightedPoint> far = {{-1e140, 0, 1, 0}, {1e140, 1, 2, 0}, {0, 1e140, 3, 0}, {5, 5, 4, 0}};
+  ReconstructOptions f;
+  f.tolerance = 1;
+  f.init_cell = 1e-300;
+  const ReconstructResult wide = reconstruct(far, f);
+  EXPECT_GE(wide.stats.initial_vertices, 2u);
+  EXPECT_NEAR(result_mass(wide.result), 10.0, 1e-9);
 }
 
 // Simulations run on several threads, and the result is the same for any thread count, in both
@@ -320,6 +328,7 @@ TEST(Reconstruct, DegenerateInputs) {
   EXPECT_THROW(reconstruct({}, target(3)), InvalidInput);
   EXPECT_THROW(reconstruct({{0, 0, 1}}, ReconstructOptions{}), InvalidInput);
   EXPECT_THROW(reconstruct({{0, NAN, 1}}, target(1)), InvalidInput);
+  EXPECT_THROW(reconstruct({{1e300, 0, 1}, {0, 0, 1}}, target(1)), InvalidInput);  // squared distances would overflow
   EXPECT_THROW(reconstruct({{0, 0, 0}}, target(1)), InvalidInput);
   // One point, and many copies of it: one isolated vertex with all the mass.
   for (int n : {1, 50}) {

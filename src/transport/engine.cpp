@@ -42,6 +42,7 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxCoordinate = 1e150;  // squared distances of such coordinates stay finite
 // Multiple choice gives way to the exhaustive queue when fewer than this share of its recent
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
@@ -101,6 +102,8 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     const WeightedPoint& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a non-finite coordinate");
+    if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate)
+      throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a coordinate beyond 1e150 in magnitude (its squared distances would overflow)");
     if (!(p.mass > 0) || !std::isfinite(p.mass))
       throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a mass that is not positive and finite");
   }
@@ -195,11 +198,13 @@ double Engine::initial_cell() const {
 std::vector<int> Engine::cell_representatives(double c) const {
   const size_t n = samples_.size();
   std::vector<std::pair<uint64_t, int>> keyed(n);
-  for (size_t s = 0; s < n; ++s) {
-    const auto cx = static_cast<int64_t>(std::floor(samples_[s].x / c)) + (int64_t{1} << 31);
-    const auto cy = static_cast<int64_t>(std::floor(samples_[s].y / c)) + (int64_t{1} << 31);
-    keyed[s] = {(static_cast<uint64_t>(cx) << 32) | static_cast<uint64_t>(cy & 0xffffffff), static_cast<int>(s)};
-  }
+  // Cell coordinates clamped to 32 bits (a cell tiny against the coordinates merges the far ones).
+  auto cell_of = [c](double x) {
+    const double q = std::clamp(std::floor(x / c), -2147483648.0, 2147483647.0);
+    return static_cast<uint64_t>(static_cast<int64_t>(q) + (int64_t{1} << 31));
+  };
+  for (size_t s = 0; s < n; ++s)
+    keyed[s] = {(cell_of(samples_[s].x) << 32) | cell_of(samples_[s].y), static_cast<int>(s)};
   std::sort(keyed.begin(), keyed.end());
   std::vector<int> chosen;
   for (size_t i = 0; i < n;) {
@@ -1095,7 +1100,8 @@ Reconstruction Engine::extract(size_t target) {
       const Sample& q = samples_[s];
       const double da = is_pin(rec.a) ? kInf : distance2(q.x, q.y, pa);
       const double db = is_pin(rec.b) ? kInf : distance2(q.x, q.y, pb);
-      res.vertex_mass[index[da <= db ? rec.a : rec.b]] += q.m;
+      const int v = da <= db && !is_pin(rec.a) ? rec.a : rec.b;  // (never a pin: it takes no mass)
+      if (index[v] >= 0) res.vertex_mass[index[v]] += q.m;
     }
   }
   if (opt_.component_relevance > 0) drop_weak_components(res, degree);
