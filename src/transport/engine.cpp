@@ -441,6 +441,10 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
       w.segments.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
   }
+  if (w.segments.empty() && ns > 0) {  // points, and only edges between pins to take them
+    within_tolerance = false;
+    return kInf;
+  }
   for (RegionEdge& e : w.region) {
     e.count = 0; e.mass = 0; e.bound = 0;
     e.kept = e.record >= 0 && e.a != w.moved && e.b != w.moved;
