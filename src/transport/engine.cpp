@@ -378,13 +378,17 @@ EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
   return choose_edge_or_endpoints(cost, endpoint);
 }
 
-void Engine::refresh_record(int r) {
-  Workspace& w = ws_[0];
-  EdgeRecord& rec = records_[r];
-  if (!rec.used) return;
+// The plan of a record's edge for the points it holds.
+EdgePlan Engine::plan_record(Workspace& w, const EdgeRecord& rec) {
   w.edge_points.clear();
   for (int s = rec.head; s >= 0; s = samples_[s].next) w.edge_points.push_back(s);
-  const EdgePlan plan = plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
+  return plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
+}
+
+void Engine::refresh_record(int r) {
+  EdgeRecord& rec = records_[r];
+  if (!rec.used) return;
+  const EdgePlan plan = plan_record(ws_[0], rec);
   rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
   rec.tolerable = tolerable(plan);
@@ -463,6 +467,9 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
     w.assign[k] = best;
     RegionEdge& e = w.region[best];
     const double m = samples_[w.collected[k]].m;
+    // An edge that keeps its endpoints and exactly its points keeps its plan (and its
+    // tolerance test): here, every point it gets must come from its record.
+    if (e.record != w.collected_record[k]) e.kept = false;
     e.count++;
     e.mass += m;
     e.bound += m * bd[k];
@@ -480,19 +487,13 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
   }
   int first = 0;
   for (RegionEdge& e : w.region) {
-    if (e.kept && e.count != records_[e.record].count) e.kept = false;
+    if (e.kept && e.count != records_[e.record].count) e.kept = false;  // and all of them
     e.first = first; first += e.count; e.count = 0;
   }
   w.bucket.resize(ns);
   for (int k = 0; k < ns; ++k) {
     RegionEdge& e = w.region[w.assign[k]];
     w.bucket[e.first + e.count++] = w.collected[k];
-  }
-  // An edge that keeps its endpoints and exactly its points keeps its plan (and its tolerance
-  // test); the others are planned.
-  for (int k = 0; k < ns; ++k) {
-    RegionEdge& e = w.region[w.assign[k]];
-    if (e.record != w.collected_record[k]) e.kept = false;
   }
   double total = 0;
   within_tolerance = true;
@@ -699,12 +700,6 @@ void Engine::simulate_candidates() {
     if (!candidates_[i].ok) remember_failure(candidates_[i].src, candidates_[i].ring_index);
 }
 
-// The vertices in affected_ have a new neighbourhood: their remembered failures are void.
-void Engine::mark_affected_changed() {
-  ++epoch_;
-  for (int v : affected_) changed_at_[v] = epoch_;
-}
-
 bool Engine::known_to_fail(int src, int ring_index) const {
   return ring_index < 64 && failed_at_[src] >= changed_at_[src] && ((failed_mask_[src] >> ring_index) & 1);
 }
@@ -723,7 +718,6 @@ bool Engine::apply_collapse(int src, int dst) {
   // Before the star goes: the vertices whose best collapse this may change (Fig. 3.4, right),
   // that is dst, the ring, and the vertices beyond the ring edges; and the old spokes' records.
   collect_affected(src);
-  mark_affected_changed();
   dead_records_.clear();
   for (size_t i = 0; i < w.star.faces.size(); ++i)
     dead_records_.push_back(w.star.faces[i]->info()[Triangulation::cw(w.star.at[i])]);
@@ -829,7 +823,6 @@ bool Engine::relocate(int v) {
     if (ok && new_cost < old_cost) {
       commit_region(w);
       collect_affected(v);
-      mark_affected_changed();
       ++stats_.relocations;
       return true;
     }
@@ -889,7 +882,8 @@ void Engine::update_vertex(int v) {
 }
 
 // Collects into affected_ the vertices whose best collapse may change with the star of
-// `center` (which must be in w.star): center, its ring and the vertices beyond its ring edges.
+// `center` (which must be in w.star): center, its ring and the vertices beyond its ring edges;
+// called when that star changes, it also voids their remembered failures.
 void Engine::collect_affected(int center) {
   const Workspace& w = ws_[0];
   affected_.clear();
@@ -909,6 +903,9 @@ void Engine::collect_affected(int center) {
     FaceHandle o = w.star.faces[i]->neighbor(w.star.at[i]);
     add(o->vertex(o->index(w.star.faces[i])));
   }
+  // Their neighbourhoods change: their remembered failures are void.
+  ++epoch_;
+  for (int v : affected_) changed_at_[v] = epoch_;
 }
 
 void Engine::switch_to_exhaustive() {
@@ -1059,7 +1056,6 @@ ReconstructResult Engine::run() {
 // --- Results (Sec. 3.5) ------------------------------------------------------------------------
 
 Reconstruction Engine::extract(size_t target) {
-  Workspace& w = ws_[0];
   Reconstruction res;
   res.target = target;
   res.total_mass = total_mass_;
@@ -1074,9 +1070,7 @@ Reconstruction Engine::extract(size_t target) {
   for (const EdgeRecord& rec : records_) {
     if (!rec.used) continue;
     if (rec.solid) {
-      w.edge_points.clear();
-      for (int s = rec.head; s >= 0; s = samples_[s].next) w.edge_points.push_back(s);
-      const EdgeCost c = plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size())).edge;
+      const EdgeCost c = plan_record(ws_[0], rec).edge;
       normal += c.normal;
       tangential += c.tangential;
       ResultEdge e;
@@ -1104,8 +1098,7 @@ Reconstruction Engine::extract(size_t target) {
       const Sample& q = samples_[s];
       const double da = is_pin(rec.a) ? kInf : distance2(q.x, q.y, pa);
       const double db = is_pin(rec.b) ? kInf : distance2(q.x, q.y, pb);
-      const int v = da <= db && !is_pin(rec.a) ? rec.a : rec.b;  // (never a pin: it takes no mass)
-      if (index[v] >= 0) res.vertex_mass[index[v]] += q.m;
+      res.vertex_mass[index[da <= db ? rec.a : rec.b]] += q.m;
     }
   }
   if (opt_.component_relevance > 0) drop_weak_components(res, degree);

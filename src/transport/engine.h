@@ -91,6 +91,7 @@ private:
   void free_record(int r);
   void assign_to_record(int sample, int record);
   void refresh_record(int r);
+  EdgePlan plan_record(Workspace& w, const EdgeRecord& rec);
 
   // --- costs of one edge, and of a region (Sec. 2.3-2.4)
   EdgePlan plan_edge(Workspace& w, int a, int b, const int* samples, int n);
@@ -158,7 +159,6 @@ private:
   uint64_t epoch_ = 0;
   std::vector<uint64_t> changed_at_, failed_at_, failed_mask_;
   std::vector<uint64_t> relocation_failed_at_;  // 1 + the epoch of the last failed relocation, 0: none
-  void mark_affected_changed();
   bool known_to_fail(int src, int ring_index) const;
   void remember_failure(int src, int ring_index);
   struct Candidate { int src, dst, ring_index; double delta; bool ok; };
