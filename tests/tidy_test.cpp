@@ -194,6 +194,129 @@ TEST(Tidy, SpecksBecomeIsolatedVertices) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, FacingEndsAcrossAGapAreBridged) {
+  // A stroke 5 px wide broken by a 10 px gap (faint ink), and beside it two pieces whose ends
+  // are as close but offset sideways and parallel: only the first pair is one stroke.
+  Builder b;
+  const int a0 = b.vertex(0, 0), a1 = b.vertex(40, 0), c0 = b.vertex(50, 0.5), c1 = b.vertex(90, 0.5);
+  b.edge(a0, a1, 5, 5);
+  b.edge(c0, c1, 5, 5);
+  const int p0 = b.vertex(0, 60), p1 = b.vertex(40, 60), q0 = b.vertex(45, 72), q1 = b.vertex(85, 72);
+  b.edge(p0, p1, 5, 5);
+  b.edge(q0, q1, 5, 5);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.bridged, 1u);
+  EXPECT_EQ(with_degree(b.r, 1).size(), 6u);  // the bridged stroke's two ends, the other pair's four
+  EXPECT_EQ(with_degree(b.r, 2).size(), 2u);  // (40, 0) and (50, 0.5), joined
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, CornerLostInAGapIsRebuilt) {
+  // An L whose corner is missing: the legs stop 8 and 6 px short of where they meet at (0, 0).
+  Builder b;
+  const int v0 = b.vertex(0, -50), v1 = b.vertex(0, -8), h0 = b.vertex(6, 0), h1 = b.vertex(60, 0);
+  b.edge(v0, v1, 5, 5);
+  b.edge(h0, h1, 5, 5);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.bridged, 1u);
+  EXPECT_EQ(with_degree(b.r, 1).size(), 2u);
+  bool corner = false;
+  for (const Vec2& p : with_degree(b.r, 2)) corner |= std::hypot(p.x, p.y) < 1e-9;
+  EXPECT_TRUE(corner);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  // Legs farther apart than three stroke widths stay open.
+  Builder far;
+  const int f0 = far.vertex(0, -50), f1 = far.vertex(0, -16), g0 = far.vertex(16, 0), g1 = far.vertex(60, 0);
+  far.edge(f0, f1, 5, 5);
+  far.edge(g0, g1, 5, 5);
+  EXPECT_EQ(tidy_structure(far.r, o).bridged, 0u);
+}
+
+TEST(Tidy, EndsSideBySideBecomeOne) {
+  // A stroke broken with its two ends passing each other 3 px apart (stroke 5 wide).
+  Builder b;
+  const int a0 = b.vertex(0, 0), a1 = b.vertex(42, 0), c0 = b.vertex(40, 3), c1 = b.vertex(80, 3);
+  b.edge(a0, a1, 5, 5);
+  b.edge(c0, c1, 5, 5);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.bridged, 1u);
+  EXPECT_EQ(with_degree(b.r, 1).size(), 2u);
+  const auto joined = with_degree(b.r, 2);
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_NEAR(joined[0].x, 41, 1e-9);  // between the two ends
+  EXPECT_NEAR(joined[0].y, 1.5, 1e-9);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
+TEST(Tidy, HooksAtEndsGoCornersStay) {
+  // A stroke 6 wide ending in a 5 px hook that turns back, and an L whose short leg is 30 px.
+  Builder b;
+  const int a = b.vertex(0, 0), m = b.vertex(50, 0), h = b.vertex(46, 3);
+  b.edge(a, m, 6, 6);
+  b.edge(m, h, 2);
+  const int l0 = b.vertex(0, 50), l1 = b.vertex(50, 50), l2 = b.vertex(20, 70);
+  b.edge(l0, l1, 6, 6);
+  b.edge(l1, l2, 6, 6);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {});
+  EXPECT_EQ(st.hooks, 1u);
+  EXPECT_EQ(b.r.edges.size(), 3u);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
+TEST(Tidy, DoubledStrokesBecomeOneLoopsStay) {
+  // Between two junctions, a stroke 5 wide split in two paths 3 px apart (the lighter goes); a
+  // loop 30 px wide between two other junctions stays.
+  Builder b;
+  const int l = b.vertex(0, 0), r = b.vertex(40, 0), lt = b.vertex(-20, 0), rt = b.vertex(60, 0);
+  const int up = b.vertex(-10, 20), dn = b.vertex(50, 20);
+  b.edge(lt, l, 5, 5);
+  b.edge(up, l, 5, 5);
+  b.edge(r, rt, 5, 5);
+  b.edge(r, dn, 5, 5);
+  b.edge(l, r, 5, 5);                   // the heavier path
+  const int mid = b.vertex(20, 3);
+  b.edge(l, mid, 5, 2);            // the lighter one
+  b.edge(mid, r, 5, 2);
+  const int L = b.vertex(0, 100), R = b.vertex(40, 100), top = b.vertex(20, 85), bot = b.vertex(20, 115);
+  for (int v : {L, R}) {
+    const int t = b.vertex(v == L ? -20 : 60, 100), u = b.vertex(v == L ? -10 : 50, 120);
+    b.edge(v, t, 5, 5);
+    b.edge(v, u, 5, 5);
+  }
+  b.edge(L, top, 5, 5);
+  b.edge(top, R, 5, 5);
+  b.edge(L, bot, 5, 5);
+  b.edge(bot, R, 5, 5);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  o.merge = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.undoubled, 1u);
+  bool light = false, heavy = false, loop = false;
+  for (const ResultEdge& e : b.r.edges) {
+    const Vec2 p = b.r.vertices[e.a], q = b.r.vertices[e.b];
+    light |= std::abs(p.y - 3) < 1e-9 || std::abs(q.y - 3) < 1e-9;
+    heavy |= std::abs(p.x - q.x) == 40 && p.y == 0 && q.y == 0;
+    loop |= std::abs(p.y - 85) < 1e-9 || std::abs(q.y - 85) < 1e-9;
+  }
+  EXPECT_FALSE(light);
+  EXPECT_TRUE(heavy);
+  EXPECT_TRUE(loop);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
 TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
   // Noisy crossing lines and a star with outliers, through the engine, then tidied.
   size_t runs = 0;

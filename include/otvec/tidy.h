@@ -1,10 +1,10 @@
 #pragma once
 //! \file tidy.h
-//! Structure clean-up of a reconstruction's graph, at the scale of its strokes: dangling ends
-//! that stop short of a stroke join it (T- and X-junctions), junctions closer than a stroke
-//! width become one, spurs shorter than a stroke width go, specks of ink become isolated
-//! vertices, and (given the ink) edges that cut across a curve are split at it. Plain data in
-//! and out.
+//! Structure clean-up of a reconstruction's graph, at the scale of its strokes: hooks at ends
+//! go, dangling ends that stop short of a stroke join it (T- and X-junctions), ends across a gap
+//! in the ink join each other, junctions closer than a stroke width become one, doubled strokes
+//! become one, spurs shorter than a stroke width go, specks of ink become isolated vertices, and
+//! (given the ink) edges that cut across a curve are split at it. Plain data in and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
@@ -15,6 +15,9 @@ namespace otvec {
 //! Scales of the clean-up, in stroke widths (an edge's `width`, or `min_width` where it has none).
 struct TidyOptions {
   double snap = 1.5;       //!< a dangling end joins an edge this far ahead of it (0: off)
+  double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
+  double bridge = 3.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
+  double undouble = 1.25;  //!< of two chains between the same junctions that stay this close to each other, the lighter goes (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
@@ -33,6 +36,9 @@ struct TidyOptions {
 //! What tidy_structure() changed.
 struct TidyStats {
   size_t snapped = 0;  //!< dangling ends joined to an edge
+  size_t hooks = 0;    //!< hooked end edges removed
+  size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
+  size_t undoubled = 0; //!< doubled chains removed
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
   size_t straightened = 0; //!< kinks removed

@@ -1,6 +1,7 @@
-// Structure clean-up of a reconstruction's graph: snap dangling ends onto the stroke they stop
-// short of, merge junctions closer than a stroke width, prune spurs shorter than one. Every
-// change is checked against the edges around it (exact predicates) so that the output stays an
+// Structure clean-up of a reconstruction's graph: trim hooks at ends, snap dangling ends onto
+// the stroke they stop short of, bridge gaps between ends, merge junctions closer than a stroke
+// width, keep one of two doubled chains, prune spurs shorter than a stroke width. Every change
+// is checked against the edges around it (exact predicates) so that the output stays an
 // embedding.
 #include "otvec/tidy.h"
 
@@ -24,6 +25,7 @@ using KSegment = Kernel::Segment_2;
 constexpr double kAhead = 0.866;    // cos 30 degrees
 constexpr double kFaint = 0.25;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
+constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
 constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
 
 // Do two segments that share an end point meet along a stretch, not only at a point?
@@ -86,6 +88,9 @@ public:
   }
 
   size_t snap_ends();
+  size_t bridge_ends();
+  size_t trim_hooks();
+  size_t undouble();
   size_t merge_junctions();
   size_t prune_spurs();
   size_t drop_specks();
@@ -100,6 +105,7 @@ private:
   int degree(int v) const { return static_cast<int>(inc_[v].size()); }
   int other(int e, int v) const { return r_.edges[e].a == v ? r_.edges[e].b : r_.edges[e].a; }
   double width(int e) const { return std::max(r_.edges[e].width, o_.min_width); }
+  bool inked(int e) const { return r_.edges[e].mass > 0; }  // not a link added across a gap
   double length(int e) const { return dist(pos(r_.edges[e].a), pos(r_.edges[e].b)); }
   void detach(int e, int v) { inc_[v].erase(std::find(inc_[v].begin(), inc_[v].end(), e)); }
 
@@ -268,6 +274,227 @@ size_t Graph::snap_ends() {
   return done;
 }
 
+// Joins pairs of dangling ends across a gap in the ink: two ends facing each other (each within
+// 30 degrees of the other's direction) by one edge, two ends whose directions meet ahead of both
+// (a corner lost in the gap) by two edges through the meeting point. Shortest bridges first, each
+// end once; the new edges carry no ink.
+size_t Graph::bridge_ends() {
+  struct End {
+    int v;
+    Vec2 p, dir;
+    double w;
+  };
+  std::vector<End> ends;
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 1) continue;
+    // The stroke's width (its widest edge near the end) and the end's direction over the last
+    // width and a half of its chain.
+    double w = 0;
+    for (int e : walk_from(v, 3 * width(inc_[v][0])).edges) w = std::max(w, width(e));
+    const Walk walk = walk_from(v, 1.5 * w);
+    const Vec2 p = pos(v), q = pos(walk.end);
+    const double len = dist(p, q);
+    if (len <= 0 || walk.end == v) continue;
+    ends.push_back({v, p, {(p.x - q.x) / len, (p.y - q.y) / len}, w});
+  }
+  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.p.x < b.p.x; });
+  enum class Kind { link, corner, merge };
+  struct Bridge {
+    double length;
+    int i, j;
+    Kind kind;
+    Vec2 at;
+  };
+  std::vector<Bridge> bridges;
+  const double reach_max = o_.bridge * std::max(max_width_, o_.min_width);
+  for (size_t i = 0; i < ends.size(); ++i)
+    for (size_t j = i + 1; j < ends.size() && ends[j].p.x - ends[i].p.x <= reach_max; ++j) {
+      const End& e1 = ends[i];
+      const End& e2 = ends[j];
+      const double w = std::max(e1.w, e2.w), reach = o_.bridge * w;
+      const double gap = dist(e1.p, e2.p);
+      if (gap > reach || gap <= 0) continue;
+      const int ii = static_cast<int>(i), jj = static_cast<int>(j);
+      const Vec2 g{(e2.p.x - e1.p.x) / gap, (e2.p.y - e1.p.y) / gap};
+      const double c1 = e1.dir.x * g.x + e1.dir.y * g.y, c2 = -(e2.dir.x * g.x + e2.dir.y * g.y);
+      if (c1 >= kAhead && c2 >= kAhead) {
+        bridges.push_back({gap, ii, jj, Kind::link, {}});
+        continue;
+      }
+      // Ends within a stroke width running in opposite directions: one stroke broken with its
+      // ends side by side; they become one vertex between them.
+      if (gap <= w && e1.dir.x * e2.dir.x + e1.dir.y * e2.dir.y <= -kAhead) {
+        bridges.push_back({gap, ii, jj, Kind::merge, {0.5 * (e1.p.x + e2.p.x), 0.5 * (e1.p.y + e2.p.y)}});
+        continue;
+      }
+      // Where the two directions meet: e1.p + s e1.dir = e2.p + t e2.dir, s and t ahead of both.
+      const double det = e1.dir.x * -e2.dir.y + e2.dir.x * e1.dir.y;
+      if (std::abs(det) < kCornerSine) continue;  // near parallel: no corner
+      const double dx = e2.p.x - e1.p.x, dy = e2.p.y - e1.p.y;
+      const double s = (dx * -e2.dir.y + e2.dir.x * dy) / det, t = (e1.dir.x * dy - e1.dir.y * dx) / det;
+      if (s <= 0 || t <= 0 || s > reach || t > reach) continue;
+      bridges.push_back({s + t, ii, jj, Kind::corner, {e1.p.x + s * e1.dir.x, e1.p.y + s * e1.dir.y}});
+    }
+  std::sort(bridges.begin(), bridges.end(), [](const Bridge& a, const Bridge& b) { return a.length < b.length; });
+  std::vector<char> used(ends.size(), 0);
+  size_t done = 0;
+  auto link = [&](int a, int b, double w) {
+    ResultEdge l;
+    l.a = a;
+    l.b = b;
+    l.width = w;
+    const int n = static_cast<int>(r_.edges.size());
+    r_.edges.push_back(l);
+    inc_[a].push_back(n);
+    inc_[b].push_back(n);
+    register_edge(n);
+  };
+  for (const Bridge& b : bridges) {
+    if (used[b.i] || used[b.j]) continue;
+    const End& e1 = ends[b.i];
+    const End& e2 = ends[b.j];
+    if (degree(e1.v) != 1 || degree(e2.v) != 1) continue;
+    // A short open chain would close on itself.
+    const Walk own = walk_from(e1.v, 4 * b.length);
+    if (own.end == e2.v) continue;
+    const int f1 = inc_[e1.v][0], f2 = inc_[e2.v][0];
+    const double w = 0.5 * (edge(f1).width + edge(f2).width);
+    if (b.kind == Kind::link) {
+      if (crosses(e1.p, e2.p, e1.v, e2.v, {})) continue;
+      link(e1.v, e2.v, w);
+    } else if (b.kind == Kind::corner) {
+      if (crosses(e1.p, b.at, e1.v, -1, {}) || crosses(b.at, e2.p, -1, e2.v, {})) continue;
+      const int c = static_cast<int>(r_.vertices.size());
+      r_.vertices.push_back(b.at);
+      r_.vertex_mass.push_back(0);
+      inc_.emplace_back();
+      link(e1.v, c, w);
+      link(c, e2.v, w);
+    } else {
+      // e1.v moves to the middle and takes e2.v's edge.
+      const int u1 = other(f1, e1.v), u2 = other(f2, e2.v);
+      if (u1 == u2 || crosses(pos(u1), b.at, u1, -1, {f1, f2}) || crosses(b.at, pos(u2), -1, u2, {f1, f2})) continue;
+      r_.vertices[e1.v] = b.at;
+      detach(f2, e2.v);
+      (edge(f2).a == e2.v ? edge(f2).a : edge(f2).b) = e1.v;
+      inc_[e1.v].push_back(f2);
+      r_.vertex_mass[e1.v] += r_.vertex_mass[e2.v];
+      r_.vertex_mass[e2.v] = 0;
+      register_edge(f1);
+      register_edge(f2);
+    }
+    used[b.i] = used[b.j] = 1;
+    ++done;
+  }
+  return done;
+}
+
+// Removes hooks at dangling ends: a last edge no longer than a stroke width that turns back by
+// more than 60 degrees from the chain it ends (noise at the end of a stroke), its ink going to
+// the vertex it hangs from.
+size_t Graph::trim_hooks() {
+  size_t done = 0;
+  const double cos_turn = 0.5;
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    for (int v = static_cast<int>(vi); degree(v) == 1;) {
+      const int e = inc_[v][0];
+      const int u = other(e, v);
+      if (degree(u) != 2) break;
+      const int f = inc_[u][0] == e ? inc_[u][1] : inc_[u][0];
+      // The stroke's width: the widest edge of the chain within a few hook lengths.
+      double w = 0;
+      for (int g : walk_from(v, 3 * length(e)).edges) w = std::max(w, width(g));
+      if (length(e) > o_.hook * w) break;
+      const int n = other(f, u);
+      const Vec2 pv = pos(v), pu = pos(u), pn = pos(n);
+      const double l1 = dist(pv, pu), l2 = dist(pu, pn);
+      if (l1 <= 0 || l2 <= 0) break;
+      const double c = ((pv.x - pu.x) * (pu.x - pn.x) + (pv.y - pu.y) * (pu.y - pn.y)) / (l1 * l2);
+      if (c >= cos_turn) break;
+      kill_edge(e, u);
+      r_.vertex_mass[u] += r_.vertex_mass[v];
+      r_.vertex_mass[v] = 0;
+      ++done;
+      v = u;
+    }
+  }
+  return done;
+}
+
+// Removes doubled strokes: of two chains joining the same two junctions and lying within the
+// stroke's width of each other along their whole length (a stroke split around a speck of paper
+// or a noisy stretch), the one with less ink goes, its ink going to a junction. Repeated while
+// it finds some, since junctions left with two edges join chains.
+size_t Graph::undouble() {
+  struct Chain {
+    int a, b;
+    std::vector<int> edges, inner;
+    std::vector<Vec2> points;
+    double mass = 0, width = 0;
+  };
+  // Largest distance from the points of p to the polyline q.
+  auto reach = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    double worst = 0;
+    for (const Vec2& x : p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k + 1 < q.size(); ++k) best = std::min(best, dist(x, closest_on_segment(q[k], q[k + 1], x).first));
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  size_t done = 0;
+  for (bool again = true; again;) {
+    again = false;
+    std::vector<Chain> chains;
+    std::vector<char> seen(r_.edges.size(), 0);
+    for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+      const int v = static_cast<int>(vi);
+      if (degree(v) < 3) continue;
+      for (int e0 : inc_[v]) {
+        if (seen[e0]) continue;
+        Chain c;
+        c.a = v;
+        c.points.push_back(pos(v));
+        for (int e = e0, u = v;;) {
+          seen[e] = 1;
+          c.edges.push_back(e);
+          c.mass += edge(e).mass;
+          c.width = std::max(c.width, width(e));
+          u = other(e, u);
+          c.points.push_back(pos(u));
+          if (degree(u) != 2 || u == v) { c.b = u; break; }
+          c.inner.push_back(u);
+          e = inc_[u][0] == e ? inc_[u][1] : inc_[u][0];
+        }
+        if (c.b != c.a && degree(c.b) >= 3) chains.push_back(std::move(c));
+      }
+    }
+    std::sort(chains.begin(), chains.end(), [](const Chain& x, const Chain& y) {
+      return std::minmax(x.a, x.b) < std::minmax(y.a, y.b);
+    });
+    for (size_t i = 0; i < chains.size(); ++i)
+      for (size_t j = i + 1; j < chains.size() && std::minmax(chains[j].a, chains[j].b) == std::minmax(chains[i].a, chains[i].b); ++j) {
+        Chain& x = chains[i];
+        Chain& y = chains[j];
+        if (x.edges.empty() || y.edges.empty()) continue;
+        if (degree(x.a) < 3 || degree(x.b) < 3) continue;
+        const double w = o_.undouble * std::max(x.width, y.width);
+        if (reach(x.points, y.points) > w || reach(y.points, x.points) > w) continue;
+        Chain& gone = x.mass < y.mass ? x : y;
+        for (int e : gone.edges) kill_edge(e, gone.a);
+        for (int u : gone.inner) {
+          r_.vertex_mass[gone.a] += r_.vertex_mass[u];
+          r_.vertex_mass[u] = 0;
+        }
+        gone.edges.clear();
+        ++done;
+        again = true;
+      }
+  }
+  return done;
+}
+
 size_t Graph::merge_junctions() {
   size_t done = 0;
   for (bool again = true; again;) {
@@ -344,7 +571,7 @@ size_t Graph::prune_spurs() {
         density = std::max(density, edge(f).mass / length(f));
       }
     double area = 0;  // of the chain's stroke: length x width
-    for (int e : chain) mass += edge(e).mass, area += length(e) * width(e);
+    for (int e : chain) mass += edge(e).mass, area += inked(e) ? length(e) * width(e) : 0;
     // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
     // with far less ink per length than the stroke it hangs from.
     const bool short_spur = len <= o_.spur * w;
@@ -515,7 +742,7 @@ size_t Graph::drop_specks() {
       my += r_.vertex_mass[v] * pos(v).y;
     }
     double area = 0;
-    for (int e : edges) area += length(e) * width(e);
+    for (int e : edges) area += inked(e) ? length(e) * width(e) : 0;
     if (mass >= least && mass >= kSparse * area) continue;
     // A speck: one isolated vertex with all its mass, at its centre of mass.
     for (int e : edges) kill_edge(e, verts[0]);
@@ -568,8 +795,11 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   TidyStats stats;
   if (r.edges.empty()) return stats;
   Graph g(r, options);
+  if (options.hook > 0) stats.hooks = g.trim_hooks();
   if (options.snap > 0) stats.snapped = g.snap_ends();
+  if (options.bridge > 0) stats.bridged = g.bridge_ends();
   if (options.merge > 0) stats.merged = g.merge_junctions();
+  if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten);
   if (options.speck > 0) stats.specks = g.drop_specks();
