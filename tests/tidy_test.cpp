@@ -179,6 +179,26 @@ TEST(Tidy, SmallKinksAreStraightenedRealBendsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
+  // A stroke 6 wide: a vertex 1.5 px off the chord of neighbours 8 px apart is noise and goes;
+  // the same offset between neighbours 40 px apart is a bend and stays.
+  Builder b;
+  const int a = b.vertex(0, 0), k = b.vertex(4, 1.5), c = b.vertex(8, 0), d = b.vertex(28, 1.5), e = b.vertex(48, 0);
+  b.edge(a, k, 6, 6);
+  b.edge(k, c, 6, 6);
+  b.edge(c, d, 6, 6);
+  b.edge(d, e, 6, 6);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {});
+  EXPECT_EQ(st.straightened, 1u);
+  ASSERT_EQ(b.r.vertices.size(), 4u);
+  bool bend = false, kink = false;
+  for (const Vec2& p : b.r.vertices) bend |= p.x == 28, kink |= p.x == 4;
+  EXPECT_TRUE(bend);
+  EXPECT_FALSE(kink);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
 TEST(Tidy, SpecksBecomeIsolatedVertices) {
   Builder b;
   const int a = b.vertex(0, 0), c = b.vertex(100, 0);

@@ -22,6 +22,7 @@ struct TidyOptions {
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
+  double wiggle = 0.35;    //!< ... or this many stroke widths close, where the neighbours are under two widths apart
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
   //! Given the ink: an edge next to a vertex of degree 2 turning by curve_min_turn to
   //! curve_max_turn degrees is split at the ink when the ink beside its middle lies this far off

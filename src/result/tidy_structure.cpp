@@ -94,7 +94,7 @@ public:
   size_t merge_junctions();
   size_t prune_spurs();
   size_t drop_specks();
-  size_t straighten(double deviation);
+  size_t straighten(double deviation, double wiggle);
   size_t follow_curves(std::span<const WeightedPoint> ink);
   void compact();
 
@@ -590,9 +590,10 @@ size_t Graph::prune_spurs() {
 }
 
 // Removes the vertices of degree 2 that sit within `deviation` of the chord of their two
-// neighbours (small kinks, most often beside junctions), lightest kink first; each neighbour
-// of a removed vertex keeps its place this pass.
-size_t Graph::straighten(double deviation) {
+// neighbours (small kinks, most often beside junctions), or within `wiggle` stroke widths of it
+// where the neighbours are under two widths apart (noise on a short stretch), lightest kink
+// first; each neighbour of a removed vertex keeps its place this pass.
+size_t Graph::straighten(double deviation, double wiggle) {
   std::vector<std::pair<double, int>> kinks;
   for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
     const int v = static_cast<int>(vi);
@@ -600,7 +601,11 @@ size_t Graph::straighten(double deviation) {
     const int a = other(inc_[v][0], v), b = other(inc_[v][1], v);
     if (a == b) continue;
     const double d = dist(pos(v), closest_on_segment(pos(a), pos(b), pos(v)).first);
-    if (d <= deviation) kinks.push_back({d, v});
+    // Within a short stretch (neighbours under two stroke widths apart) a kink up to `wiggle`
+    // stroke widths deep is noise.
+    const double w = std::max(width(inc_[v][0]), width(inc_[v][1]));
+    const double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, wiggle * w) : deviation;
+    if (d <= allowed) kinks.push_back({d, v});
   }
   std::sort(kinks.begin(), kinks.end());
   std::vector<char> fixed(r_.vertices.size(), 0);
@@ -801,7 +806,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.merge > 0) stats.merged = g.merge_junctions();
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
-  if (options.straighten > 0) stats.straightened = g.straighten(options.straighten);
+  if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
   if (options.speck > 0) stats.specks = g.drop_specks();
   if (options.curve_offset > 0 && !ink.empty()) stats.curved = g.follow_curves(ink);
   g.compact();
