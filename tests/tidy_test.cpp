@@ -278,6 +278,32 @@ TEST(Tidy, EndsSideBySideBecomeOne) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, EndDrawnTwiceBecomesOneBranchesApartStay) {
+  // From a junction, a stroke 5 wide ends twice: a lighter copy 2-3 px off the heavier one goes;
+  // at another junction two branches at right angles, 30 px long, stay.
+  Builder b;
+  const int j = b.vertex(0, 0), in = b.vertex(-50, 0), end = b.vertex(40, 0), m = b.vertex(20, 2), copy = b.vertex(38, 3);
+  b.edge(in, j, 5, 5);
+  b.edge(j, end, 5, 5);
+  b.edge(j, m, 5, 2);
+  b.edge(m, copy, 5, 2);
+  const int k = b.vertex(0, 100), kin = b.vertex(-50, 100), right = b.vertex(30, 100), up = b.vertex(0, 70);
+  b.edge(kin, k, 5, 5);
+  b.edge(k, right, 5, 5);
+  b.edge(k, up, 5, 5);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.undoubled, 1u);
+  bool copied = false, kept_up = false;
+  for (const Vec2& p : b.r.vertices) copied |= p.x == 38 && p.y == 3, kept_up |= p.x == 0 && p.y == 70;
+  EXPECT_FALSE(copied);
+  EXPECT_TRUE(kept_up);
+  EXPECT_EQ(with_degree(b.r, 3).size(), 1u);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
 TEST(Tidy, HooksAtEndsGoCornersStay) {
   // A stroke 6 wide ending in a 5 px hook that turns back, and an L whose short leg is 30 px.
   Builder b;

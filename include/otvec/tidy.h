@@ -17,7 +17,7 @@ struct TidyOptions {
   double snap = 1.5;       //!< a dangling end joins an edge this far ahead of it (0: off)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 3.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
-  double undouble = 1.25;  //!< of two chains between the same junctions that stay this close to each other, the lighter goes (0: off)
+  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)

@@ -424,8 +424,10 @@ size_t Graph::trim_hooks() {
 
 // Removes doubled strokes: of two chains joining the same two junctions and lying within the
 // stroke's width of each other along their whole length (a stroke split around a speck of paper
-// or a noisy stretch), the one with less ink goes, its ink going to a junction. Repeated while
-// it finds some, since junctions left with two edges join chains.
+// or a noisy stretch), the one with less ink goes, its ink going to a junction; likewise of two
+// branches from one junction to two ends, the lighter if it lies all along within the width of
+// the other (a stroke's end drawn twice, or a short branch beside it). Repeated while it finds
+// some, since junctions left with two edges join chains.
 size_t Graph::undouble() {
   struct Chain {
     int a, b;
@@ -446,7 +448,7 @@ size_t Graph::undouble() {
   size_t done = 0;
   for (bool again = true; again;) {
     again = false;
-    std::vector<Chain> chains;
+    std::vector<Chain> chains, forks;
     std::vector<char> seen(r_.edges.size(), 0);
     for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
       const int v = static_cast<int>(vi);
@@ -468,8 +470,28 @@ size_t Graph::undouble() {
           e = inc_[u][0] == e ? inc_[u][1] : inc_[u][0];
         }
         if (c.b != c.a && degree(c.b) >= 3) chains.push_back(std::move(c));
+        else if (c.b != c.a && degree(c.b) == 1) forks.push_back(std::move(c));
       }
     }
+    // Two branches from one junction to two ends, the lighter within the width of the other all
+    // along.
+    std::sort(forks.begin(), forks.end(), [](const Chain& x, const Chain& y) { return x.a < y.a; });
+    for (size_t i = 0; i < forks.size(); ++i)
+      for (size_t j = i + 1; j < forks.size() && forks[j].a == forks[i].a; ++j) {
+        Chain& x = forks[i];
+        Chain& y = forks[j];
+        if (x.edges.empty() || y.edges.empty() || degree(x.a) < 3) continue;
+        Chain& gone = x.mass < y.mass ? x : y;
+        const Chain& kept = x.mass < y.mass ? y : x;
+        if (reach(gone.points, kept.points) > o_.undouble * std::max(x.width, y.width)) continue;
+        for (int e : gone.edges) kill_edge(e, gone.a);
+        for (int u : gone.inner) r_.vertex_mass[gone.a] += r_.vertex_mass[u], r_.vertex_mass[u] = 0;
+        r_.vertex_mass[gone.a] += r_.vertex_mass[gone.b];
+        r_.vertex_mass[gone.b] = 0;
+        gone.edges.clear();
+        ++done;
+        again = true;
+      }
     std::sort(chains.begin(), chains.end(), [](const Chain& x, const Chain& y) {
       return std::minmax(x.a, x.b) < std::minmax(y.a, y.b);
     });
