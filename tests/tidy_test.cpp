@@ -105,6 +105,10 @@ TEST(Tidy, ShortAndFaintSpursGoStrongBranchesStay) {
   b.edge(k, j, 4);
   const int g = b.vertex(20, 10);    // 10 px of full ink: a real branch
   b.edge(k, g, 4);
+  for (int e : {0, 1}) {             // the split edges keep the line's ink per length
+    const Vec2 p = b.r.vertices[b.r.edges[e].a], q = b.r.vertices[b.r.edges[e].b];
+    b.r.edges[e].mass = std::hypot(p.x - q.x, p.y - q.y);
+  }
   const double mass = mass_of(b.r);
   const TidyStats st = tidy_structure(b.r, {});
   EXPECT_EQ(st.pruned, 2u);

@@ -23,7 +23,7 @@ using KPoint = Kernel::Point_2;
 using KSegment = Kernel::Segment_2;
 
 constexpr double kAhead = 0.866;    // cos 30 degrees
-constexpr double kFaint = 0.25;     // a branch with under this share of its stroke's ink per length is faint
+constexpr double kFaint = 0.5;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
 constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
