@@ -197,6 +197,25 @@ private:
     register_edge(n);
   }
 
+  // Edges of v that share both ends become one, with their ink and costs.
+  void fuse_parallel(int v) {
+    for (size_t i = 0; i < inc_[v].size(); ++i)
+      for (size_t j = i + 1; j < inc_[v].size(); ++j) {
+        const int f = inc_[v][i], g = inc_[v][j];
+        if (other(f, v) != other(g, v)) continue;
+        ResultEdge& x = edge(f);
+        const ResultEdge& y = edge(g);
+        const double m = x.mass + y.mass;
+        x.width = m > 0 ? (x.width * x.mass + y.width * y.mass) / m : std::max(x.width, y.width);
+        x.mass = m;
+        x.normal += y.normal;
+        x.tangential += y.tangential;
+        edge(g).mass = 0;  // now on f
+        kill_edge(g, v);
+        --j;
+      }
+  }
+
   void kill_edge(int e, int mass_to) {
     r_.vertex_mass[mass_to] += edge(e).mass;
     detach(e, edge(e).a);
@@ -537,12 +556,9 @@ size_t Graph::merge_junctions() {
       for (int v : {a, b})
         for (int f : inc_[v])
           if (f != e) moved.push_back(f);
-      // Two edges to the same neighbour would coincide: leave such pairs alone.
+      // Two edges to the same neighbour will coincide: they become one (a doubled stroke).
       std::vector<int> ends;
       for (int f : moved) ends.push_back(other(f, edge(f).a == a || edge(f).b == a ? a : b));
-      std::vector<int> sorted_ends = ends;
-      std::sort(sorted_ends.begin(), sorted_ends.end());
-      if (std::adjacent_find(sorted_ends.begin(), sorted_ends.end()) != sorted_ends.end()) continue;
       std::vector<int> ignore = moved;
       ignore.push_back(e);
       bool blocked = false;
@@ -550,6 +566,7 @@ size_t Graph::merge_junctions() {
       // The moved edges among themselves share only the merged vertex; check them pairwise.
       for (size_t i = 0; i < moved.size() && !blocked; ++i)
         for (size_t j = i + 1; j < moved.size() && !blocked; ++j) {
+          if (ends[i] == ends[j]) continue;
           blocked = overlap(KSegment(KPoint(m.x, m.y), KPoint(pos(ends[i]).x, pos(ends[i]).y)),
                             KSegment(KPoint(m.x, m.y), KPoint(pos(ends[j]).x, pos(ends[j]).y)));
         }
@@ -564,6 +581,7 @@ size_t Graph::merge_junctions() {
       r_.vertex_mass[a] += r_.vertex_mass[b];
       r_.vertex_mass[b] = 0;
       r_.vertices[a] = m;
+      fuse_parallel(a);
       for (int f : inc_[a]) register_edge(f);
       ++done;
       again = true;
