@@ -233,6 +233,32 @@ TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, SwitchbacksGoSpireTipsStay) {
+  // A stroke 6 wide folded into a Z by noise: right to (46, 0), back to (41, -2), on to the
+  // right. Elsewhere a spire: up to a tip and down again, 30 px legs.
+  Builder b;
+  const int p = b.vertex(0, 0), a = b.vertex(46, 0), z = b.vertex(41, -2), q = b.vertex(90, -6);
+  b.edge(p, a, 6, 6);
+  b.edge(a, z, 6, 6);
+  b.edge(z, q, 6, 6);
+  const int l = b.vertex(0, 100), tip = b.vertex(5, 70), r = b.vertex(10, 100);
+  b.edge(l, tip, 6, 6);
+  b.edge(tip, r, 6, 6);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.unfolded, 1u);
+  int folds = 0;
+  bool spire = false;
+  for (const Vec2& v : b.r.vertices) folds += (v.x == 46 && v.y == 0) || (v.x == 41 && v.y == -2), spire |= v.x == 5 && v.y == 70;
+  EXPECT_EQ(folds, 1);               // one of the Z's two turning vertices is left
+  EXPECT_EQ(b.r.edges.size(), 4u);  // the Z's three edges became two; the spire's two stay
+  EXPECT_TRUE(spire);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
 TEST(Tidy, SpecksBecomeIsolatedVertices) {
   Builder b;
   const int a = b.vertex(0, 0), c = b.vertex(100, 0);

@@ -23,6 +23,7 @@ struct TidyOptions {
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
   double wiggle = 0.35;    //!< ... or this many stroke widths close, where the neighbours are under two widths apart
+  double fold = 1.0;       //!< a path turning back at both ends of an edge this many stroke widths long (a Z) loses one of the two vertices (0: off)
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
   //! Given the ink: an edge next to a vertex of degree 2 turning by curve_min_turn to
   //! curve_max_turn degrees is split at the ink when the ink beside its middle lies this far off
@@ -43,6 +44,7 @@ struct TidyStats {
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
   size_t straightened = 0; //!< kinks removed
+  size_t unfolded = 0;     //!< switchbacks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices
   size_t curved = 0;   //!< edges split at the ink of a curve
 };

@@ -95,6 +95,7 @@ public:
   size_t prune_spurs();
   size_t drop_specks();
   size_t straighten(double deviation, double wiggle);
+  size_t unfold();
   size_t follow_curves(std::span<const WeightedPoint> ink);
   void compact();
 
@@ -195,6 +196,29 @@ private:
     inc_[v].push_back(n);
     inc_[b].push_back(n);
     register_edge(n);
+  }
+
+  // Vertex v of degree 2 goes: its first edge joins its two neighbours with both edges' ink and
+  // costs, the second edge goes.
+  void remove_degree2(int v) {
+    const int e1 = inc_[v][0], e2 = inc_[v][1];
+    const int a = other(e1, v), b = other(e2, v);
+    ResultEdge& g = edge(e1);
+    const ResultEdge& h = edge(e2);
+    const double m = g.mass + h.mass;
+    g.width = m > 0 ? (g.width * g.mass + h.width * h.mass) / m : std::max(g.width, h.width);
+    g.mass = m;
+    g.normal += h.normal;
+    g.tangential += h.tangential;
+    (g.a == v ? g.a : g.b) = b;
+    r_.vertex_mass[a] += 0.5 * r_.vertex_mass[v];
+    r_.vertex_mass[b] += 0.5 * r_.vertex_mass[v];
+    r_.vertex_mass[v] = 0;
+    detach(e2, b);
+    inc_[b].push_back(e1);
+    edge(e2).a = edge(e2).b = -1;
+    inc_[v].clear();
+    register_edge(e1);
   }
 
   // Edges of v that share both ends become one, with their ink and costs.
@@ -657,25 +681,54 @@ size_t Graph::straighten(double deviation, double wiggle) {
     bool adjacent = false;
     for (int f : inc_[a]) adjacent |= other(f, a) == b;
     if (adjacent || crosses(pos(a), pos(b), a, b, {e1, e2})) continue;
-    // e1 becomes (a, b) with both edges' ink and costs; e2 goes.
-    ResultEdge& g = edge(e1);
-    const ResultEdge& h = edge(e2);
-    const double m = g.mass + h.mass;
-    g.width = m > 0 ? (g.width * g.mass + h.width * h.mass) / m : std::max(g.width, h.width);
-    g.mass = m;
-    g.normal += h.normal;
-    g.tangential += h.tangential;
-    (g.a == v ? g.a : g.b) = b;
-    r_.vertex_mass[a] += 0.5 * r_.vertex_mass[v];
-    r_.vertex_mass[b] += 0.5 * r_.vertex_mass[v];
-    r_.vertex_mass[v] = 0;
-    detach(e2, b);
-    inc_[b].push_back(e1);
-    edge(e2).a = edge(e2).b = -1;
-    inc_[v].clear();
-    register_edge(e1);
+    remove_degree2(v);
     fixed[a] = fixed[b] = 1;
     ++done;
+  }
+  return done;
+}
+
+// Removes switchbacks: where a path turns back by over 120 degrees at two neighbouring vertices
+// of degree 2 joined by an edge no longer than `fold` stroke widths (a Z folded into the stroke
+// by noise), the one whose removal leaves the straighter path goes. A single turn back (the tip
+// of a spire) is never touched. Repeated until none is left.
+size_t Graph::unfold() {
+  // Does the path turn back at v (degree 2)?
+  auto turns_back = [&](int v) {
+    if (degree(v) != 2) return false;
+    const Vec2 p = pos(v), a = pos(other(inc_[v][0], v)), b = pos(other(inc_[v][1], v));
+    const double la = dist(p, a), lb = dist(p, b);
+    return la > 0 && lb > 0 && (p.x - a.x) * (b.x - p.x) + (p.y - a.y) * (b.y - p.y) < -0.5 * la * lb;
+  };
+  size_t done = 0;
+  for (bool again = true; again;) {
+    again = false;
+    for (size_t ei = 0; ei < r_.edges.size(); ++ei) {
+      const int e = static_cast<int>(ei);
+      if (!alive(e)) continue;
+      const int u = edge(e).a, v = edge(e).b;
+      if (!turns_back(u) || !turns_back(v)) continue;
+      double w = 0;  // the stroke's: the widest of the three edges
+      for (int x : {u, v})
+        for (int f : inc_[x]) w = std::max(w, width(f));
+      if (length(e) > o_.fold * w) continue;
+      // Remove the vertex whose neighbours' chord stays nearer to it.
+      int best = -1;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int x : {u, v}) {
+        const int a = other(inc_[x][0], x), b = other(inc_[x][1], x);
+        if (a == b) continue;
+        bool adjacent = false;
+        for (int f : inc_[a]) adjacent |= other(f, a) == b;
+        if (adjacent || crosses(pos(a), pos(b), a, b, {inc_[x][0], inc_[x][1]})) continue;
+        const double d = dist(pos(x), closest_on_segment(pos(a), pos(b), pos(x)).first);
+        if (d < best_d) best_d = d, best = x;
+      }
+      if (best < 0) continue;
+      remove_degree2(best);
+      ++done;
+      again = true;
+    }
   }
   return done;
 }
@@ -847,6 +900,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
+  if (options.fold > 0) stats.unfolded = g.unfold();
   if (options.speck > 0) stats.specks = g.drop_specks();
   if (options.curve_offset > 0 && !ink.empty()) stats.curved = g.follow_curves(ink);
   g.compact();
