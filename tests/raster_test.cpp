@@ -265,6 +265,24 @@ TEST(Raster, StrokeWidthsAndContraction) {
   }
 }
 
+// Pinholes: white pixels inside a stroke (salt noise) leave its centreline and width as they are.
+TEST(Raster, PinholesInAStrokeDoNotMoveItsCentreline) {
+  TempDir dir;
+  cv::Mat img(80, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 30}, {179, 40}, cv::Scalar(0), cv::FILLED);  // 11 px tall, centre y = 35.5
+  for (int x = 40; x < 160; x += 20) img.at<uint8_t>(35 + (x / 20) % 3 - 1, x) = 255;  // on and beside the axis
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  o.contract = true;
+  const RasterPoints rp = read_image_points(write_image(dir, "holes.png", img), o);
+  for (const WeightedPoint& p : rp.points.points) {
+    if (p.x < 30 || p.x > 170) continue;
+    EXPECT_NEAR(p.y, 35.5, 0.01) << "at x " << p.x;
+    EXPECT_NEAR(p.width, 11, 1.0) << "at x " << p.x;
+  }
+}
+
 // End to end: a polygon drawn 3 px wide vectorizes to its corners within 1.5 px.
 TEST(Raster, DrawnPolygonGivesItsCorners) {
   TempDir dir;

@@ -18,6 +18,9 @@ namespace otvec {
 namespace {
 
 constexpr int kBins = 1024;
+// Background blobs of at most this many pixels, at least this deep in the ink, are pinholes.
+constexpr int kPinhole = 4;
+constexpr float kPinholeDepth = 2.0f;
 // A ridge pixel whose distance to the background is below this fraction of the largest distance
 // around it is a medial branch into a corner, not a stroke's axis.
 constexpr float kBranchRatio = 0.6f;
@@ -154,14 +157,49 @@ float bilinear(const cv::Mat& m, float x, float y) {
 // is 2 D(s) - 1 pixels wide (distances run between pixel centres), and p lies D(s) - D(p) from the
 // ridge along the gradient of D, which is where contraction moves it (keeping its sub-pixel
 // position across the stroke). Points are in row-major order of the kept pixels.
-void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& dist, double unit_len, bool contract,
+// Fills pinholes in the ink mask: background blobs of at most kPinhole pixels lying at least
+// kPinholeDepth pixels deep in the ink (a speck of paper or salt noise inside a stroke, a sliver
+// between two strands of a sketched one), so that the distance to the page, and so the stroke's
+// width and centreline, do not see them. Shallower blobs (a pocket between a speck and a stroke)
+// stay. Only the mask changes: no point is added.
+void fill_pinholes(cv::Mat& ink) {
+  cv::Mat page = ink == 0, labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(page, labels, stats, centroids, 4, CV_32S);
+  std::vector<uint8_t> hole(n, 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i) any |= hole[i] = stats.at<int>(i, cv::CC_STAT_AREA) <= kPinhole;
+  if (!any) return;
+  auto fill = [&](cv::Mat& out) {
+    for (int y = 0; y < ink.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      const uint8_t* k = ink.ptr<uint8_t>(y);
+      uint8_t* o = out.ptr<uint8_t>(y);
+      for (int x = 0; x < ink.cols; ++x) o[x] = hole[l[x]] ? 255 : k[x];
+    }
+  };
+  // Depth of each hole: the largest distance to the page of its pixels once it is filled.
+  cv::Mat filled(ink.size(), CV_8U), dist;
+  fill(filled);
+  cv::distanceTransform(filled, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  std::vector<float> depth(n, 0);
+  for (int y = 0; y < ink.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const float* d = dist.ptr<float>(y);
+    for (int x = 0; x < ink.cols; ++x)
+      if (hole[l[x]]) depth[l[x]] = std::max(depth[l[x]], d[x]);
+  }
+  for (int i = 1; i < n; ++i) hole[i] = hole[i] && depth[i] >= kPinholeDepth;
+  fill(ink);
+}
+
+void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat& dist, double unit_len, bool contract,
                           std::vector<WeightedPoint>& pts) {
   const int rows = kept.rows, cols = kept.cols;
   auto D = [&](int y, int x) { return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.f : dist.at<float>(y, x); };
   cv::Mat not_ridge(rows, cols, CV_8U, cv::Scalar(255));
   std::vector<cv::Point> ridge;  // in row-major order: label k + 1 is ridge[k]
   for (int y = 0; y < rows; ++y) {
-    const uint8_t* k = kept.ptr<uint8_t>(y);
+    const uint8_t* k = ink.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
       if (!k[x]) continue;
       const float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
@@ -419,10 +457,11 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   });
   out.kept_pixels = pts.size();
   if (!kept.empty() && !pts.empty()) {
-    cv::Mat dist;
-    cv::distanceTransform(kept, dist, cv::DIST_L2, cv::DIST_MASK_5);
-    out.speck_fraction = speck_fraction(kept, dist);
-    assign_stroke_widths(kept, dist, unit_len, opt.contract, pts);
+    cv::Mat ink = kept.clone(), dist;
+    fill_pinholes(ink);
+    cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_5);
+    out.speck_fraction = speck_fraction(ink, dist);
+    assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
   }
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
