@@ -231,6 +231,13 @@ TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   EXPECT_TRUE(bend);
   EXPECT_FALSE(kink);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  // A brush stroke 30 wide: a turn 8 px deep between neighbours 50 px apart is its shape, not
+  // noise (the allowance is 2.5 px at most, whatever the width).
+  Builder brush;
+  const int p0 = brush.vertex(0, 0), p1 = brush.vertex(25, 8), p2 = brush.vertex(50, 0);
+  brush.edge(p0, p1, 30, 30);
+  brush.edge(p1, p2, 30, 30);
+  EXPECT_EQ(tidy_structure(brush.r, {}).straightened, 0u);
 }
 
 TEST(Tidy, SwitchbacksGoSpireTipsStay) {

@@ -23,6 +23,7 @@ struct TidyOptions {
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
   double wiggle = 0.35;    //!< ... or this many stroke widths close, where the neighbours are under two widths apart
+  double wiggle_max = 2.5; //!< ... but never more than this, input units (noise is a few pixels deep, whatever the stroke)
   double fold = 1.0;       //!< a path turning back at both ends of an edge this many stroke widths long (a Z) loses one of the two vertices (0: off)
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
   //! Given the ink: an edge next to a vertex of degree 2 turning by curve_min_turn to

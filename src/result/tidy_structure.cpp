@@ -668,7 +668,7 @@ size_t Graph::straighten(double deviation, double wiggle) {
     // Within a short stretch (neighbours under two stroke widths apart) a kink up to `wiggle`
     // stroke widths deep is noise.
     const double w = std::max(width(inc_[v][0]), width(inc_[v][1]));
-    const double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, wiggle * w) : deviation;
+    const double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, std::min(wiggle * w, o_.wiggle_max)) : deviation;
     if (d <= allowed) kinks.push_back({d, v});
   }
   std::sort(kinks.begin(), kinks.end());
