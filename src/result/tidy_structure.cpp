@@ -198,18 +198,22 @@ private:
     register_edge(n);
   }
 
+  // Edge x takes y's ink and costs (its width the mass-weighted mean of both).
+  static void absorb(ResultEdge& x, const ResultEdge& y) {
+    const double m = x.mass + y.mass;
+    x.width = m > 0 ? (x.width * x.mass + y.width * y.mass) / m : std::max(x.width, y.width);
+    x.mass = m;
+    x.normal += y.normal;
+    x.tangential += y.tangential;
+  }
+
   // Vertex v of degree 2 goes: its first edge joins its two neighbours with both edges' ink and
   // costs, the second edge goes.
   void remove_degree2(int v) {
     const int e1 = inc_[v][0], e2 = inc_[v][1];
     const int a = other(e1, v), b = other(e2, v);
     ResultEdge& g = edge(e1);
-    const ResultEdge& h = edge(e2);
-    const double m = g.mass + h.mass;
-    g.width = m > 0 ? (g.width * g.mass + h.width * h.mass) / m : std::max(g.width, h.width);
-    g.mass = m;
-    g.normal += h.normal;
-    g.tangential += h.tangential;
+    absorb(g, edge(e2));
     (g.a == v ? g.a : g.b) = b;
     r_.vertex_mass[a] += 0.5 * r_.vertex_mass[v];
     r_.vertex_mass[b] += 0.5 * r_.vertex_mass[v];
@@ -227,13 +231,7 @@ private:
       for (size_t j = i + 1; j < inc_[v].size(); ++j) {
         const int f = inc_[v][i], g = inc_[v][j];
         if (other(f, v) != other(g, v)) continue;
-        ResultEdge& x = edge(f);
-        const ResultEdge& y = edge(g);
-        const double m = x.mass + y.mass;
-        x.width = m > 0 ? (x.width * x.mass + y.width * y.mass) / m : std::max(x.width, y.width);
-        x.mass = m;
-        x.normal += y.normal;
-        x.tangential += y.tangential;
+        absorb(edge(f), edge(g));
         edge(g).mass = 0;  // now on f
         kill_edge(g, v);
         --j;
