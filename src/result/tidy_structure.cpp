@@ -107,6 +107,13 @@ private:
   int other(int e, int v) const { return r_.edges[e].a == v ? r_.edges[e].b : r_.edges[e].a; }
   double width(int e) const { return std::max(r_.edges[e].width, o_.min_width); }
   bool inked(int e) const { return r_.edges[e].mass > 0; }  // not a link added across a gap
+  // The widest edge at either end of e (e included): the stroke's width there.
+  double widest_at(int e) const {
+    double w = 0;
+    for (int v : {r_.edges[e].a, r_.edges[e].b})
+      for (int f : inc_[v]) w = std::max(w, width(f));
+    return w;
+  }
   double length(int e) const { return dist(pos(r_.edges[e].a), pos(r_.edges[e].b)); }
   void detach(int e, int v) { inc_[v].erase(std::find(inc_[v].begin(), inc_[v].end(), e)); }
 
@@ -486,6 +493,14 @@ size_t Graph::undouble() {
     }
     return worst;
   };
+  // A chain goes, its ink (and that of its inner vertices and of `end`, if any) to its first vertex.
+  auto remove = [&](Chain& gone, int end) {
+    for (int e : gone.edges) kill_edge(e, gone.a);
+    std::vector<int> verts = gone.inner;
+    if (end >= 0) verts.push_back(end);
+    for (int u : verts) r_.vertex_mass[gone.a] += r_.vertex_mass[u], r_.vertex_mass[u] = 0;
+    gone.edges.clear();
+  };
   size_t done = 0;
   for (bool again = true; again;) {
     again = false;
@@ -525,11 +540,7 @@ size_t Graph::undouble() {
         Chain& gone = x.mass < y.mass ? x : y;
         const Chain& kept = x.mass < y.mass ? y : x;
         if (reach(gone.points, kept.points) > o_.undouble * std::max(x.width, y.width)) continue;
-        for (int e : gone.edges) kill_edge(e, gone.a);
-        for (int u : gone.inner) r_.vertex_mass[gone.a] += r_.vertex_mass[u], r_.vertex_mass[u] = 0;
-        r_.vertex_mass[gone.a] += r_.vertex_mass[gone.b];
-        r_.vertex_mass[gone.b] = 0;
-        gone.edges.clear();
+        remove(gone, gone.b);
         ++done;
         again = true;
       }
@@ -545,12 +556,7 @@ size_t Graph::undouble() {
         const double w = o_.undouble * std::max(x.width, y.width);
         if (reach(x.points, y.points) > w || reach(y.points, x.points) > w) continue;
         Chain& gone = x.mass < y.mass ? x : y;
-        for (int e : gone.edges) kill_edge(e, gone.a);
-        for (int u : gone.inner) {
-          r_.vertex_mass[gone.a] += r_.vertex_mass[u];
-          r_.vertex_mass[u] = 0;
-        }
-        gone.edges.clear();
+        remove(gone, -1);
         ++done;
         again = true;
       }
@@ -567,10 +573,7 @@ size_t Graph::merge_junctions() {
       if (!alive(e)) continue;
       const int a = edge(e).a, b = edge(e).b;
       if (degree(a) < 3 || degree(b) < 3) continue;
-      double w = 0;
-      for (int v : {a, b})
-        for (int f : inc_[v]) w = std::max(w, width(f));
-      if (length(e) > o_.merge * w) continue;
+      if (length(e) > o_.merge * widest_at(e)) continue;
       // The merged vertex sits between the two, weighted by degree.
       const double da = degree(a), db = degree(b);
       const Vec2 m{(da * pos(a).x + db * pos(b).x) / (da + db), (da * pos(a).y + db * pos(b).y) / (da + db)};
@@ -706,10 +709,7 @@ size_t Graph::unfold() {
       if (!alive(e)) continue;
       const int u = edge(e).a, v = edge(e).b;
       if (!turns_back(u) || !turns_back(v)) continue;
-      double w = 0;  // the stroke's: the widest of the three edges
-      for (int x : {u, v})
-        for (int f : inc_[x]) w = std::max(w, width(f));
-      if (length(e) > o_.fold * w) continue;
+      if (length(e) > o_.fold * widest_at(e)) continue;  // the stroke's width: the widest of the three edges
       // Remove the vertex whose neighbours' chord stays nearer to it.
       int best = -1;
       double best_d = std::numeric_limits<double>::infinity();
