@@ -283,6 +283,35 @@ TEST(Raster, PinholesInAStrokeDoNotMoveItsCentreline) {
   }
 }
 
+TEST(Raster, MaskShowsTheInkWithPinholesFilled) {
+  // The mask the clean-up steps consult: ink where the stroke is (its salt holes filled), paper
+  // elsewhere, in frame units also when the image is downscaled.
+  TempDir dir;
+  cv::Mat img(80, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 30}, {179, 40}, cv::Scalar(0), cv::FILLED);
+  img.at<uint8_t>(35, 100) = 255;  // a pinhole in the middle of the stroke
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  const std::string path = write_image(dir, "mask.png", img);
+  const RasterPoints rp = read_image_points(path, o);
+  ASSERT_EQ(rp.mask.width, 200);
+  ASSERT_EQ(rp.mask.height, 80);
+  EXPECT_TRUE(rp.mask.covers(100.5, 35.5));   // the filled pinhole
+  EXPECT_TRUE(rp.mask.covers(20.5, 30.5));
+  EXPECT_FALSE(rp.mask.covers(100.5, 28.5));  // paper just above the stroke
+  EXPECT_FALSE(rp.mask.covers(-1, 35));       // outside the image
+  EXPECT_EQ(rp.mask.count(), 160u * 11u);
+  o.scale = 0.5;
+  const RasterPoints half = read_image_points(path, o);
+  EXPECT_EQ(half.mask.width, 100);
+  EXPECT_TRUE(half.mask.covers(100.5, 35.5));
+  EXPECT_FALSE(half.mask.covers(100.5, 20.5));
+  // Without stroke widths there is no mask.
+  o.stroke_widths = false;
+  EXPECT_EQ(read_image_points(path, o).mask.width, 0);
+}
+
 // End to end: a polygon drawn 3 px wide vectorizes to its corners within 1.5 px.
 TEST(Raster, DrawnPolygonGivesItsCorners) {
   TempDir dir;

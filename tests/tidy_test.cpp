@@ -430,6 +430,91 @@ TEST(Tidy, DoubledStrokesBecomeOneLoopsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, SmallLoopsGoLoopsWithAHoleStay) {
+  // On a line 8 wide, a speck ringed by a triangle of edges 7 px across hangs from one vertex
+  // (it goes, its ink to the vertex); on another, a ring 30 px across hangs the same way (stays).
+  Builder b;
+  const int a0 = b.vertex(0, 0), a = b.vertex(50, 0), a1 = b.vertex(100, 0);
+  b.edge(a0, a, 8, 8);
+  b.edge(a, a1, 8, 8);
+  const int s1 = b.vertex(48, -7), s2 = b.vertex(52, -6);
+  b.edge(a, s1, 3, 1);
+  b.edge(s1, s2, 3, 1);
+  b.edge(s2, a, 3, 1);
+  const int c0 = b.vertex(0, 100), c = b.vertex(50, 100), c1 = b.vertex(100, 100);
+  b.edge(c0, c, 8, 8);
+  b.edge(c, c1, 8, 8);
+  const int r1 = b.vertex(35, 75), r2 = b.vertex(50, 70), r3 = b.vertex(65, 75);
+  b.edge(c, r1, 8, 8);
+  b.edge(r1, r2, 8, 8);
+  b.edge(r2, r3, 8, 8);
+  b.edge(r3, c, 8, 8);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.loops, 1u);
+  bool speck = false, ring = false;
+  for (const ResultEdge& e : b.r.edges)
+    for (int v : {e.a, e.b}) {
+      speck |= b.r.vertices[v].y < -1;
+      ring |= std::abs(b.r.vertices[v].y - 70) < 1e-9;
+    }
+  EXPECT_FALSE(speck);
+  EXPECT_TRUE(ring);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, EndsShortOfAStrokeAcrossInkJoinAcrossPaperStay) {
+  // Two strokes 6 wide end 15 px (2.5 widths) short of a line: farther than an end reaches across
+  // paper (1.5 widths), but one of the gaps is ink (a junction's blob), the other is paper.
+  auto make = [](Builder& b) {
+    const int h0 = b.vertex(0, 0), h1 = b.vertex(200, 0);
+    b.edge(h0, h1, 6, 6);
+    const int u0 = b.vertex(50, 60), u1 = b.vertex(50, 15);
+    b.edge(u0, u1, 6, 6);
+    const int p0 = b.vertex(150, 60), p1 = b.vertex(150, 15);
+    b.edge(p0, p1, 6, 6);
+  };
+  // Ink: the line's band and the strokes, and the gap under the first stroke only.
+  auto on_ink = [](double x, double y) {
+    if (std::abs(y) <= 3 && x >= 0 && x <= 200) return true;
+    if ((std::abs(x - 50) <= 3 || std::abs(x - 150) <= 3) && y >= 15 && y <= 60) return true;
+    return std::abs(x - 50) <= 3 && y >= 0 && y <= 15;
+  };
+  Builder b;
+  make(b);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  EXPECT_EQ(st.snapped, 1u);
+  const auto t = with_degree(b.r, 3);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t[0].x, 50, 1e-9);
+  EXPECT_NEAR(t[0].y, 0, 1e-9);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // Not knowing where the ink lies, neither joins.
+  Builder c;
+  make(c);
+  EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
+}
+
+TEST(Tidy, EndTouchingAStrokeJoinsItWhateverItsDirection) {
+  // An end 0.5 px from a line 8 wide, running along it at 40 degrees: not ahead, but touching.
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(100, 0);
+  b.edge(h0, h1, 8, 8);
+  const int e0 = b.vertex(50 - 30 * std::cos(0.7), 0.5 + 30 * std::sin(0.7)), e1 = b.vertex(50, 0.5);
+  b.edge(e0, e1, 8, 8);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.snapped, 1u);
+  EXPECT_EQ(with_degree(b.r, 3).size(), 1u);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
 TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
   // Noisy crossing lines and a star with outliers, through the engine, then tidied.
   size_t runs = 0;

@@ -186,6 +186,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   otvec::PointSet input;
   bool image = false;
   double threshold_used = 0, speck_fraction = 0;
+  otvec::InkMask mask;
   try {
     if (job.input == "-") {
       input = otvec::read_point_set(std::cin, "stdin", s.max_points, s.seed);
@@ -197,6 +198,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       input = std::move(rp.points);
       threshold_used = rp.threshold;
       speck_fraction = rp.speck_fraction;
+      mask = std::move(rp.mask);
       image = true;
     }
   } catch (const otvec::IoError& e) {
@@ -270,8 +272,10 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     to.min_width = image ? 1.0 : 0.0;
     std::span<const otvec::WeightedPoint> ink;
     if (image) ink = input.points;
-    tidied = otvec::tidy_structure(res.result, to, ink);
-    for (auto& level : res.levels) otvec::tidy_structure(level, to, ink);
+    std::function<bool(double, double)> on_ink;
+    if (mask.width > 0) on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
+    tidied = otvec::tidy_structure(res.result, to, ink, on_ink);
+    for (auto& level : res.levels) otvec::tidy_structure(level, to, ink, on_ink);
   }
   const auto t2 = Clock::now();
 
@@ -344,7 +348,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
-  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"curved", tidied.curved}};
+  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},

@@ -2,21 +2,14 @@
 //! \file ink_compare.h
 //! Ink masks and the raster fidelity scores of `otvec compare`: F-measure within a radius, IoU,
 //! Chamfer and Hausdorff distances between two sets of ink pixels.
+#include "otvec/ink_mask.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace otvec {
-
-//! Which pixels of an image are ink.
-struct InkMask {
-  int width = 0;                //!< columns
-  int height = 0;               //!< rows
-  std::vector<uint8_t> ink;     //!< row-major, 1 for ink, 0 for background
-  //! Number of ink pixels.
-  size_t count() const;
-};
 
 //! \brief Renders an SVG file at the given size with librsvg (fitted to the viewport as a
 //! browser would), composited on white; ink is every pixel at least half dark.

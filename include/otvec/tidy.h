@@ -8,6 +8,7 @@
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
+#include <functional>
 #include <span>
 
 namespace otvec {
@@ -15,6 +16,8 @@ namespace otvec {
 //! Scales of the clean-up, in stroke widths (an edge's `width`, or `min_width` where it has none).
 struct TidyOptions {
   double snap = 1.5;       //!< a dangling end joins an edge this far ahead of it (0: off)
+  double snap_ink = 3.0;   //!< ... or this far, given where the ink lies, when the join runs over ink all the way (a stroke stopping short inside a junction's blob)
+  double snap_ink_max = 20; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 3.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
   double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes (0: off)
@@ -42,6 +45,7 @@ struct TidyStats {
   size_t hooks = 0;    //!< hooked end edges removed
   size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
   size_t undoubled = 0; //!< doubled chains removed
+  size_t loops = 0;    //!< small loops (specks ringed by edges) removed
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
   size_t straightened = 0; //!< kinks removed
@@ -54,6 +58,8 @@ struct TidyStats {
 //! its junction vertex; a split edge's mass and costs are shared in proportion to length); no
 //! change is made that would make two edges cross. `cost` and its parts stay the engine's.
 //! \param ink the points `r` was made from, for following curves (empty: that step is skipped)
-TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {});
+//! \param on_ink where the ink lies: true at a point over ink (empty: not known)
+TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {},
+                         const std::function<bool(double, double)>& on_ink = {});
 
 } // namespace otvec

@@ -16,10 +16,6 @@
 
 namespace otvec {
 
-size_t InkMask::count() const {
-  return static_cast<size_t>(std::count(ink.begin(), ink.end(), uint8_t{1}));
-}
-
 InkMask render_svg_ink(const std::string& path, int width, int height) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");

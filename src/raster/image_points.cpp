@@ -462,6 +462,14 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_5);
     out.speck_fraction = speck_fraction(ink, dist);
     assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
+    out.mask.width = ink.cols;
+    out.mask.height = ink.rows;
+    out.mask.unit = unit_len;
+    out.mask.ink.resize(static_cast<size_t>(ink.cols) * ink.rows);
+    for (int y = 0; y < ink.rows; ++y) {
+      const uint8_t* k = ink.ptr<uint8_t>(y);
+      for (int x = 0; x < ink.cols; ++x) out.mask.ink[static_cast<size_t>(y) * ink.cols + x] = k[x] != 0;
+    }
   }
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");

@@ -23,6 +23,8 @@ using KPoint = Kernel::Point_2;
 using KSegment = Kernel::Segment_2;
 
 constexpr double kAhead = 0.866;    // cos 30 degrees
+constexpr double kTouch = 0.2;      // an end this many of its widths from an edge touches its stroke
+constexpr double kTouchMax = 2.0;   // ... and at most this many input units (a wide stroke says little)
 constexpr double kFaint = 0.5;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
@@ -73,7 +75,8 @@ struct PointGrid {
 
 class Graph {
 public:
-  Graph(Reconstruction& r, const TidyOptions& o) : r_(r), o_(o), inc_(r.vertices.size()) {
+  Graph(Reconstruction& r, const TidyOptions& o, const std::function<bool(double, double)>& on_ink)
+      : r_(r), o_(o), on_ink_(on_ink), inc_(r.vertices.size()) {
     for (size_t e = 0; e < r.edges.size(); ++e) {
       inc_[r.edges[e].a].push_back(static_cast<int>(e));
       inc_[r.edges[e].b].push_back(static_cast<int>(e));
@@ -92,6 +95,7 @@ public:
   size_t trim_hooks();
   size_t undouble();
   size_t merge_junctions();
+  size_t drop_loops();
   size_t prune_spurs();
   size_t drop_specks();
   size_t straighten(double deviation, double wiggle);
@@ -169,12 +173,19 @@ private:
     double length = 0;
   };
   Walk walk_from(int v, double reach = std::numeric_limits<double>::infinity()) const {
+    return walk_from_edge(v, inc_[v].empty() ? -1 : inc_[v][0], reach);
+  }
+  // The same from vertex v (any degree) along its edge `first`.
+  Walk walk_from_edge(int v, int first, double reach = std::numeric_limits<double>::infinity()) const {
     Walk w;
     w.end = v;
     while (w.length <= reach) {
-      int next = -1;
-      for (int e : inc_[w.end])
-        if (e != w.last_edge) { next = e; break; }
+      int next = first;
+      if (w.last_edge >= 0) {
+        next = -1;
+        for (int e : inc_[w.end])
+          if (e != w.last_edge) { next = e; break; }
+      }
       if (next < 0) break;
       w.edges.push_back(next);
       w.length += length(next);
@@ -252,8 +263,21 @@ private:
     edge(e).a = edge(e).b = -1;
   }
 
+  // Does segment (p, q) run over ink all the way (sampled every half unit)? False when where the
+  // ink lies is not known.
+  bool over_ink(Vec2 p, Vec2 q) const {
+    if (!on_ink_) return false;
+    const int n = std::max(1, static_cast<int>(std::ceil(2 * dist(p, q))));
+    for (int k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      if (!on_ink_(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y))) return false;
+    }
+    return true;
+  }
+
   Reconstruction& r_;
   const TidyOptions& o_;
+  const std::function<bool(double, double)>& on_ink_;
   std::vector<std::vector<int>> inc_;
   std::unordered_map<long long, std::vector<int>> cells_;
   double max_width_ = 0, x0_ = 0, y0_ = 0, cell_ = 1;
@@ -271,7 +295,9 @@ size_t Graph::snap_ends() {
     const double len = dist(pv, pu);
     if (len <= 0) continue;
     const Vec2 dir{(pv.x - pu.x) / len, (pv.y - pu.y) / len};
-    const double reach_max = o_.snap * std::max(width(ev), max_width_);
+    // Over ink, an end may reach farther (o_.snap_ink) than across paper (o_.snap).
+    const double snap_far = on_ink_ ? std::max(o_.snap, o_.snap_ink) : o_.snap;
+    const double reach_max = snap_far * std::max(width(ev), max_width_);
     const std::vector<int> own = walk_from(v, 3 * reach_max).edges;
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity(), best_t = 0;
@@ -281,10 +307,13 @@ size_t Graph::snap_ends() {
       if (g.a == v || g.b == v || g.a == u || g.b == u) continue;
       if (std::find(own.begin(), own.end(), e) != own.end()) continue;
       const auto [p, t] = closest_on_segment(pos(g.a), pos(g.b), pv);
-      const double d = dist(p, pv);
-      if (d > o_.snap * std::max(width(ev), width(e)) || d >= best_d) continue;
-      // Ahead of the end: within 30 degrees of the stroke's direction.
-      if (d > 1e-12 && ((p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y) < kAhead * d) continue;
+      const double d = dist(p, pv), w = std::max(width(ev), width(e));
+      if (d > snap_far * w || d >= best_d) continue;
+      // Ahead of the end, within 30 degrees of the stroke's direction, or touching the edge's
+      // stroke anyway (within a fifth of the end's width of it, at most kTouchMax, not behind it).
+      const double ahead = (p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y;
+      if (ahead < kAhead * d && (d > std::min(kTouch * width(ev), kTouchMax) || ahead < 0)) continue;
+      if (d > o_.snap * w && (d > o_.snap_ink_max || !over_ink(pv, p))) continue;
       best = e, best_d = d, best_t = t, best_p = p;
     }
     if (best < 0) continue;
@@ -560,6 +589,33 @@ size_t Graph::undouble() {
         ++done;
         again = true;
       }
+  }
+  return done;
+}
+
+// Removes small loops: a chain from a junction back to itself that stays within `undouble`
+// widths of the strokes there (a speck touching a stroke, ringed by edges around it; a real loop
+// has a hole, so it reaches farther than the stroke is wide). Its ink goes to the junction.
+size_t Graph::drop_loops() {
+  size_t done = 0;
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) < 3) continue;
+    for (size_t k = 0; k < inc_[v].size(); ++k) {
+      const int first = inc_[v][k];
+      const Walk loop = walk_from_edge(v, first);
+      if (loop.end != v) continue;
+      double w = 0, far = 0;
+      for (int f : inc_[v])
+        if (std::find(loop.edges.begin(), loop.edges.end(), f) == loop.edges.end()) w = std::max(w, width(f));
+      for (int u : loop.inner) far = std::max(far, dist(pos(u), pos(v)));
+      if (w <= 0 || far > o_.undouble * w) continue;
+      for (int e : loop.edges) kill_edge(e, v);
+      for (int u : loop.inner) r_.vertex_mass[v] += r_.vertex_mass[u], r_.vertex_mass[u] = 0;
+      ++done;
+      k = static_cast<size_t>(-1);  // the junction's edges changed: look again from the first
+      if (degree(v) < 3) break;
+    }
   }
   return done;
 }
@@ -887,16 +943,18 @@ void Graph::compact() {
 
 } // namespace
 
-TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink) {
+TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink,
+                         const std::function<bool(double, double)>& on_ink) {
   TidyStats stats;
   if (r.edges.empty()) return stats;
-  Graph g(r, options);
+  Graph g(r, options, on_ink);
   if (options.hook > 0) stats.hooks = g.trim_hooks();
   if (options.snap > 0) stats.snapped = g.snap_ends();
   if (options.bridge > 0) stats.bridged = g.bridge_ends();
   if (options.merge > 0) stats.merged = g.merge_junctions();
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
+  if (options.undouble > 0) stats.loops = g.drop_loops();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
   if (options.fold > 0) stats.unfolded = g.unfold();
   if (options.speck > 0) stats.specks = g.drop_specks();
