@@ -45,6 +45,7 @@ add_library(otvec
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
+  src/raster/huge_pages.cpp
   src/export/polylines.cpp
   src/export/page.cpp
   src/export/safe_file.cpp

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 
@@ -310,6 +311,63 @@ TEST(Raster, MaskShowsTheInkWithPinholesFilled) {
   // Without stroke widths there is no mask.
   o.stroke_widths = false;
   EXPECT_EQ(read_image_points(path, o).mask.width, 0);
+}
+
+TEST(Raster, MergedPointsKeepTheirMassAndCentre) {
+  // A stroke 9 px wide: contraction piles its pixels onto the axis; merging those within a
+  // quarter pixel leaves fewer points with the same total mass and centre of mass.
+  TempDir dir;
+  cv::Mat img(60, 300, CV_8UC1, cv::Scalar(255));
+  cv::line(img, {20, 20}, {280, 40}, cv::Scalar(0), 9, cv::LINE_AA);
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  o.contract = true;
+  const std::string path = write_image(dir, "wide.png", img);
+  const RasterPoints all = read_image_points(path, o);
+  o.merge_cell = 0.25;
+  const RasterPoints merged = read_image_points(path, o);
+  o.merge_min_points = all.points.points.size();  // not more than that: left alone
+  EXPECT_EQ(read_image_points(path, o).points.points.size(), all.points.points.size());
+  ASSERT_LT(merged.points.points.size(), all.points.points.size() / 2);
+  auto moments = [](const std::vector<WeightedPoint>& pts) {
+    std::array<double, 4> m{};  // mass, x, y, width, mass-weighted
+    for (const WeightedPoint& p : pts) m[0] += p.mass, m[1] += p.mass * p.x, m[2] += p.mass * p.y, m[3] += p.mass * p.width;
+    return m;
+  };
+  const auto a = moments(all.points.points), b = moments(merged.points.points);
+  EXPECT_NEAR(b[0], a[0], 1e-9 * a[0]);
+  for (int k = 1; k < 4; ++k) EXPECT_NEAR(b[k] / b[0], a[k] / a[0], 1e-9 * std::abs(a[k] / a[0]));
+  // Each merged point lies within its cell: no farther than a cell's diagonal from an input point.
+  for (const WeightedPoint& p : merged.points.points) {
+    double best = 1e9;
+    for (const WeightedPoint& q : all.points.points) best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
+    EXPECT_LE(best, 0.25 * std::sqrt(2.0) + 1e-9);
+  }
+  o.merge_cell = -1;
+  EXPECT_THROW(read_image_points(path, o), InvalidInput);
+}
+
+TEST(Raster, LargeImagesReadAlike) {
+  // Images whose buffers go on huge pages (over 4 MB: a 2400 x 1000 float map) give the same
+  // centreline as a small one with the same stroke.
+  TempDir dir;
+  auto line_points = [&](int w, const std::string& name) {
+    cv::Mat img(1000, w, CV_8UC1, cv::Scalar(255));
+    cv::rectangle(img, {100, 500}, {299, 506}, cv::Scalar(0), cv::FILLED);  // 7 px tall, axis y = 503.5
+    RasterOptions o;
+    o.threshold_kind = ThresholdKind::Otsu;
+    o.stroke_widths = true;
+    o.contract = true;
+    return read_image_points(write_image(dir, name, img), o).points.points;
+  };
+  const auto big = line_points(2400, "big.png"), small = line_points(400, "small.png");
+  ASSERT_EQ(big.size(), small.size());
+  for (size_t i = 0; i < big.size(); ++i) {
+    EXPECT_EQ(big[i].x, small[i].x);
+    EXPECT_EQ(big[i].y, small[i].y);
+    EXPECT_EQ(big[i].width, small[i].width);
+  }
 }
 
 // End to end: a polygon drawn 3 px wide vectorizes to its corners within 1.5 px.

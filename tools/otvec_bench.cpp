@@ -8,6 +8,7 @@
 #include "otvec/cgal_baseline.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
+#include "otvec/tidy.h"
 #include "otvec/export.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
@@ -333,11 +334,21 @@ int main(int argc, char** argv) {
     const std::string png = dir + "/otvec-bench-page.png", svg = dir + "/otvec-bench-page.svg";
     cv::imwrite(png, img);
     const auto t0 = Clock::now();
-    const otvec::RasterPoints rp = otvec::read_image_points(png, raster_defaults());
+    // The steps and defaults of `otvec page.png -o page.svg`.
+    otvec::RasterOptions ro = raster_defaults();
+    ro.background_radius = 30;
+    ro.merge_cell = 0.25;
+    ro.merge_min_points = 200000;
+    otvec::RasterPoints rp = otvec::read_image_points(png, ro);
     otvec::ReconstructOptions o;
     o.tolerance = 1;
     o.tangential_tolerance = 3;
-    const otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
+    o.component_relevance = 200;
+    otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
+    otvec::TidyOptions to;
+    to.min_width = 1;
+    otvec::tidy_structure(res.result, to, rp.points.points,
+                          [&rp](double x, double y) { return rp.mask.covers(x, y); });
     otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
     const double total = seconds_since(t0);
     const double dt = delaunay_seconds(rp.points.points);

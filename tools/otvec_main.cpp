@@ -60,6 +60,7 @@ struct Settings {
   size_t sample = 10;
   size_t init_points = 0;
   double init_cell = 0;
+  double merge_cell = -1;
   double relevance = -1;
   double component_relevance = -1;
   uint64_t seed = 1;
@@ -131,6 +132,11 @@ otvec::RasterOptions raster_options(const Settings& s) {
   o.max_points = s.max_points;
   o.stroke_widths = s.width_model != "none";
   o.contract = s.width_model == "auto";
+  // Large pages: contraction piles each stroke's pixels onto its ridge; merging those within a
+  // quarter pixel divides the engine's points by about 3.5 on the benchmark page (simplify
+  // 10.4 -> 6.8 s, its cost 1087 -> 1080). Smaller inputs are left exact.
+  o.merge_cell = s.merge_cell >= 0 ? s.merge_cell : 0.25;
+  o.merge_min_points = s.merge_cell >= 0 ? 0 : 200000;
   o.seed = s.seed;
   if (!s.crop.empty()) o.crop = parse_crop(s.crop);
   o.scale = s.scale;
@@ -426,6 +432,9 @@ int main(int argc, char** argv) {
   app.add_flag("--scharr", s.scharr, "gradient mode: Scharr instead of Sobel")->group(fe);
   app.add_option("--flatten", s.flatten, "gray mode: measure ink against the page estimated over a radius of R pixels "
                                          "(uneven light, paper tone; 0: off)")->capture_default_str()->group(fe);
+  app.add_option("--merge-cell", s.merge_cell, "merge the points contracted within one cell of side C pixels into one "
+                                               "(default: 0.25 on images of more than 200,000 ink pixels; 0: off)")
+      ->check(CLI::NonNegativeNumber)->group(fe);
   app.add_option("--max-points", s.max_points, "keep a seeded random subset of at most N points")->group(fe);
   app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image")->group(fe);
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);

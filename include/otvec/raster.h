@@ -48,6 +48,8 @@ struct RasterOptions {
   double background_radius = 0;                 //!< gray mode: flatten uneven light over this radius, pixels (0: off)
   bool stroke_widths = false;                    //!< give each point the local stroke width of the kept ink
   bool contract = false;                         //!< move each kept pixel's mass onto the stroke's medial ridge
+  double merge_cell = 0;                         //!< with contract: points within one square cell of this side (pixels) become one at their centre of mass (0: off)
+  size_t merge_min_points = 0;                   //!< ... only when more pixels than this are kept
   size_t max_points = 0;                        //!< keep a seeded random subset of at most this many (0: all)
   uint64_t seed = 1;                            //!< seed of the subset
   PixelRect crop;                               //!< region to read (width 0: the whole image)

@@ -1,6 +1,7 @@
 // The raster front end: image -> mass-weighted points (thesis Ch. 4), with OpenCV.
 #include "otvec/errors.h"
 #include "otvec/raster.h"
+#include "huge_pages.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -277,6 +278,31 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   }
 }
 
+// Merges the points within one square cell of side `cell` into one at their centre of mass, with
+// their total mass and mass-weighted width: contraction piles a stroke's pixels onto its ridge,
+// and the engine's work grows with the number of distinct points. Cells in row-major order.
+void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
+    keyed[i] = {(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<WeightedPoint> merged;
+  merged.reserve(pts.size() / 2);
+  for (size_t i = 0; i < keyed.size();) {
+    double m = 0, mx = 0, my = 0, mw = 0;
+    size_t j = i;
+    for (; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) {
+      const WeightedPoint& p = pts[keyed[j].second];
+      m += p.mass, mx += p.mass * p.x, my += p.mass * p.y, mw += p.mass * p.width;
+    }
+    merged.push_back(j == i + 1 ? pts[keyed[i].second] : WeightedPoint{mx / m, my / m, m, mw / m});
+    i = j;
+  }
+  pts.swap(merged);
+}
+
 // Share of the kept pixels that lie in specks: connected blobs whose area is at most twice the
 // square of their width (twice their largest inscribed radius), i.e. no longer than two widths.
 // `dist` is the distance transform of the kept ink.
@@ -325,12 +351,14 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     throw InvalidInput("threshold must be in [0, 1]");
   if (!(opt.scale > 0 && opt.scale <= 1)) throw InvalidInput("scale must be in (0, 1]");
   if (!(opt.blur >= 0) || !(opt.background_radius >= 0)) throw InvalidInput("blur and background radius must be >= 0");
+  if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
   if (bytes.empty()) bad(name, "the file is empty");
   uint64_t hw = 0, hh = 0;
   if (header_size(bytes, hw, hh) && hw * hh > opt.max_pixels)
     bad(name, "the image is " + std::to_string(hw) + " x " + std::to_string(hh) + " pixels, over the limit of " +
                   std::to_string(opt.max_pixels) + " (raise it with --max-pixels)");
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  use_huge_pages_for_images();
   cv::Mat img;
   try {
     img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
@@ -448,6 +476,10 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   }
   out.threshold = threshold;
   std::vector<WeightedPoint>& pts = out.points.points;
+  size_t count = 0;
+  for_each_mass([&](int, int, double m) { count += m > 0 && m >= threshold; });
+  pts.reserve(count);
+  advise_huge_pages(pts.data(), count * sizeof(WeightedPoint));
   cv::Mat kept;
   if (opt.stroke_widths || opt.contract) kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
   for_each_mass([&](int x, int y, double m) {
@@ -462,6 +494,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_5);
     out.speck_fraction = speck_fraction(ink, dist);
     assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
+    if (opt.contract && opt.merge_cell > 0 && pts.size() > opt.merge_min_points) merge_close_points(pts, opt.merge_cell * unit_len);
     out.mask.width = ink.cols;
     out.mask.height = ink.rows;
     out.mask.unit = unit_len;

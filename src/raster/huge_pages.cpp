@@ -1,0 +1,80 @@
+// OpenCV buffers of a large image on transparent huge pages. A 12-megapixel page's front end
+// touches about half a gigabyte of float and label maps once each; in 4 KB pages that is some
+// 120,000 page faults (measured: a third of the load step on this machine's virtualized kernel),
+// in 2 MB pages a few hundred. Small buffers stay with OpenCV's own allocator.
+#include "huge_pages.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace otvec {
+namespace {
+
+constexpr size_t kHuge = size_t{2} << 20;   // a transparent huge page
+constexpr size_t kLarge = size_t{4} << 20;  // buffers from this size go on huge pages
+
+class HugePageAllocator final : public cv::MatAllocator {
+public:
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data0, size_t* step, cv::AccessFlag flags,
+                         cv::UMatUsageFlags usage) const override {
+    size_t total = CV_ELEM_SIZE(type);
+    for (int i = dims - 1; i >= 0; --i) {
+      if (step) {
+        if (data0 && step[i] != cv::Mat::AUTO_STEP) total = step[i];
+        else step[i] = total;
+      }
+      total *= sizes[i];
+    }
+    if (data0 || total < kLarge) return std_->allocate(dims, sizes, type, data0, step, flags, usage);
+    const size_t rounded = (total + kHuge - 1) / kHuge * kHuge;
+    void* data = std::aligned_alloc(kHuge, rounded);
+    if (!data) return std_->allocate(dims, sizes, type, data0, step, flags, usage);
+#if defined(MADV_HUGEPAGE)
+    madvise(data, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
+#endif
+    cv::UMatData* u = new cv::UMatData(this);
+    u->data = u->origdata = static_cast<uchar*>(data);
+    u->size = total;
+    return u;
+  }
+  bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override { return u != nullptr; }
+  void deallocate(cv::UMatData* u) const override {
+    if (!u) return;
+    std::free(u->origdata);
+    u->origdata = nullptr;
+    delete u;
+  }
+
+private:
+  cv::MatAllocator* std_ = cv::Mat::getStdAllocator();
+};
+
+} // namespace
+
+void advise_huge_pages(void* p, size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  // The whole huge pages inside the range (madvise wants a page-aligned start).
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) / kHuge * kHuge;
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) / kHuge * kHuge;
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+void use_huge_pages_for_images() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    static HugePageAllocator allocator;
+    cv::Mat::setDefaultAllocator(&allocator);
+  });
+}
+
+} // namespace otvec
