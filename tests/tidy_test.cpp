@@ -604,6 +604,55 @@ TEST(FollowCurves, SplitsEdgesThatCutAcrossACurveNotCorners) {
   EXPECT_EQ(c.r.edges.size(), 2u);
 }
 
+TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
+  // Ink: two straight legs joined by an arc of radius 15 turning 60 degrees; the graph: the legs
+  // meeting at the point where their lines cross (a polygon's vertex cutting the bend). The
+  // vertex gives way to two at the tangent points (15 tan 30 degrees = 8.66 from it), each
+  // turning 30 degrees. With a sharp corner in the ink, the same vertex stays.
+  const double radius = 15, turn = M_PI / 3, tangent = radius * std::tan(turn / 2);
+  const Vec2 corner{50, 0}, dir{std::cos(turn), std::sin(turn)};
+  const Vec2 start{0, 0}, end{corner.x + 50 * dir.x, corner.y + 50 * dir.y};
+  const Vec2 centre{corner.x - tangent, radius};
+  std::vector<Vec2> rounded = {start, {corner.x - tangent, 0}};
+  for (int k = 1; k <= 30; ++k) {
+    const double a = -M_PI / 2 + turn * k / 30;
+    rounded.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
+  }
+  rounded.push_back(end);
+  auto make = [&](Builder& b) {
+    const int s0 = b.vertex(start.x, start.y), c0 = b.vertex(corner.x, corner.y), e0 = b.vertex(end.x, end.y);
+    b.edge(s0, c0, 3);
+    b.edge(c0, e0, 3);
+  };
+  TidyOptions o;
+  o.snap = o.merge = o.spur = o.speck = o.straighten = 0;
+  o.curve_offset = 0.25;
+  Builder b;
+  make(b);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, o, ink_along(rounded, 0.25));
+  EXPECT_EQ(st.rounded, 1u);
+  std::vector<Vec2> inner;
+  for (const ResultEdge& e : b.r.edges)
+    for (int v : {e.a, e.b}) {
+      const Vec2 p = b.r.vertices[v];
+      EXPECT_GT(std::hypot(p.x - corner.x, p.y - corner.y), 1.0);  // the old vertex is gone
+      if (std::hypot(p.x - corner.x, p.y - corner.y) < 20) inner.push_back(p);
+    }
+  ASSERT_FALSE(inner.empty());
+  for (const Vec2& p : inner)  // at a tangent point, or on the arc (where the chord was split)
+    EXPECT_TRUE(std::abs(std::hypot(p.x - corner.x, p.y - corner.y) - tangent) < 0.5 ||
+                std::abs(std::hypot(p.x - centre.x, p.y - centre.y) - radius) < 0.3)
+        << p.x << " " << p.y;
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+
+  Builder c;
+  make(c);
+  EXPECT_EQ(tidy_structure(c.r, o, ink_along({start, corner, end}, 0.25)).rounded, 0u);
+  EXPECT_EQ(c.r.edges.size(), 2u);
+}
+
 // A split that would cross another edge is not made.
 TEST(FollowCurves, NeverMakesACrossing) {
   Builder b;

@@ -37,6 +37,10 @@ struct TidyOptions {
   double curve_min_turn = 20;   //!< degrees: a vertex turning less is on a straight run
   double curve_max_turn = 70;   //!< degrees: a vertex turning more is a corner
   double curve_min_length = 4;  //!< input units: shorter edges are not split for a curve
+  //! Given the ink: a vertex of degree 2 turning by bend_min_turn to curve_max_turn degrees
+  //! whose ink passes over curve_offset inside it (a rounded bend, not a corner) becomes two
+  //! vertices where a circle through the ink touches its edges (0: off).
+  double bend_min_turn = 30;
 };
 
 //! What tidy_structure() changed.
@@ -51,6 +55,7 @@ struct TidyStats {
   size_t straightened = 0; //!< kinks removed
   size_t unfolded = 0;     //!< switchbacks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices
+  size_t rounded = 0;  //!< vertices at rounded bends made two
   size_t curved = 0;   //!< edges split at the ink of a curve
 };
 

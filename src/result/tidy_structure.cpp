@@ -101,6 +101,7 @@ public:
   size_t straighten(double deviation, double wiggle);
   size_t unfold();
   size_t follow_curves(std::span<const WeightedPoint> ink);
+  size_t round_bends(std::span<const WeightedPoint> ink);
   void compact();
 
 private:
@@ -789,6 +790,70 @@ size_t Graph::unfold() {
 
 // Splits, at the ink, the edges next to a vertex of degree 2 turning moderately, where the ink
 // beside the edge's middle lies off it (TidyOptions::curve_offset).
+// Rounds the bends the ink rounds: a vertex of degree 2 turning by bend_min_turn to
+// curve_max_turn degrees, whose ink crosses the bisector inside the turn, over curve_offset
+// from the vertex (a polygon's vertex cutting across a rounded bend, not a sharp corner), gives
+// way to the chord between the two points where a circle through that crossing touches its
+// edges. One turn becomes two of half the angle, on the curve's own scale.
+size_t Graph::round_bends(std::span<const WeightedPoint> ink) {
+  const PointGrid grid(ink, 4.0);
+  const double cos_min = std::cos(o_.bend_min_turn * M_PI / 180), cos_max = std::cos(o_.curve_max_turn * M_PI / 180);
+  size_t done = 0;
+  const size_t nv = r_.vertices.size();
+  for (size_t vi = 0; vi < nv; ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 2) continue;
+    const int ea = inc_[v][0], eb = inc_[v][1];
+    const int ia = other(ea, v), ib = other(eb, v);
+    const Vec2 p = pos(v), a = pos(ia), b = pos(ib);
+    const double la = dist(a, p), lb = dist(p, b);
+    if (la <= 0 || lb <= 0 || ia == ib) continue;
+    const Vec2 ua{(a.x - p.x) / la, (a.y - p.y) / la}, ub{(b.x - p.x) / lb, (b.y - p.y) / lb};
+    const double c = -(ua.x * ub.x + ua.y * ub.y);  // cosine of the turn
+    if (!(c < cos_min && c > cos_max)) continue;
+    // Inward along the bisector: where the ink's centreline crosses it.
+    double nx = ua.x + ub.x, ny = ua.y + ub.y;
+    const double nl = std::hypot(nx, ny);
+    if (nl <= 0) continue;
+    nx /= nl, ny /= nl;
+    const double w = std::max(width(ea), width(eb)), reach = 0.5 * w + 2.0;
+    double mass = 0, depth = 0;
+    grid.around({p.x - reach, p.y - reach}, {p.x + reach, p.y + reach}, [&](int k) {
+      const WeightedPoint& q = ink[k];
+      const double dx = q.x - p.x, dy = q.y - p.y;
+      const double along = dx * nx + dy * ny, across = -dx * ny + dy * nx;
+      if (std::abs(across) > 0.5 || along < -1.0 || along > reach) return;
+      mass += q.mass;
+      depth += q.mass * along;
+    });
+    if (mass <= 0) continue;
+    depth /= mass;
+    if (depth < o_.curve_offset) continue;
+    // A circle tangent to both edges through that point: its radius and tangent length.
+    const double half = 0.5 * std::acos(std::clamp(c, -1.0, 1.0));  // half the turn
+    const double radius = depth / (1 / std::cos(half) - 1);
+    const double t = std::min({radius * std::tan(half), 0.45 * la, 0.45 * lb});
+    if (t < 1.0) continue;
+    const Vec2 p1{p.x + t * ua.x, p.y + t * ua.y}, p2{p.x + t * ub.x, p.y + t * ub.y};
+    if (crosses(p1, p2, -1, -1, {ea, eb})) continue;
+    // v's two edges are cut at the tangent points and v goes: the chord between them takes the
+    // ink of the cut-off pieces.
+    const int v1 = static_cast<int>(r_.vertices.size());
+    r_.vertices.push_back(p1);
+    r_.vertex_mass.push_back(0);
+    inc_.emplace_back();
+    split(ea, edge(ea).a == ia ? 1 - t / la : t / la, v1);
+    const int v2 = static_cast<int>(r_.vertices.size());
+    r_.vertices.push_back(p2);
+    r_.vertex_mass.push_back(0);
+    inc_.emplace_back();
+    split(eb, edge(eb).a == v ? t / lb : 1 - t / lb, v2);
+    remove_degree2(v);
+    ++done;
+  }
+  return done;
+}
+
 size_t Graph::follow_curves(std::span<const WeightedPoint> ink) {
   // The edges to look at: both edges of every vertex of degree 2 that turns moderately.
   std::vector<char> look(r_.edges.size(), 0);
@@ -958,7 +1023,10 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
   if (options.fold > 0) stats.unfolded = g.unfold();
   if (options.speck > 0) stats.specks = g.drop_specks();
-  if (options.curve_offset > 0 && !ink.empty()) stats.curved = g.follow_curves(ink);
+  if (options.curve_offset > 0 && !ink.empty()) {
+    if (options.bend_min_turn > 0) stats.rounded = g.round_bends(ink);
+    stats.curved = g.follow_curves(ink);
+  }
   g.compact();
   return stats;
 }
