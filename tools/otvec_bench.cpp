@@ -352,8 +352,9 @@ int main(int argc, char** argv) {
     otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
     const double total = seconds_since(t0);
     const double dt = delaunay_seconds(rp.points.points);
-    std::printf("\npage 4000 x 3000, %zu ink points: PNG to SVG in %.2f s (Delaunay of its points %.2f s, ratio %.1f); "
-                "%zu edges\n", rp.points.points.size(), total, dt, total / dt, res.result.edges.size());
+    std::printf("\npage 4000 x 3000, %zu ink pixels, %zu points after merging: PNG to SVG in %.2f s (Delaunay of "
+                "its points %.2f s, ratio %.1f); %zu edges\n", rp.kept_pixels, rp.points.points.size(), total, dt,
+                total / dt, res.result.edges.size());
     std::filesystem::remove(png);
     std::filesystem::remove(svg);
   }

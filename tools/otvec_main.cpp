@@ -192,6 +192,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   otvec::PointSet input;
   bool image = false;
   double threshold_used = 0, speck_fraction = 0;
+  size_t ink_pixels = 0;
   otvec::InkMask mask;
   try {
     if (job.input == "-") {
@@ -204,6 +205,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       input = std::move(rp.points);
       threshold_used = rp.threshold;
       speck_fraction = rp.speck_fraction;
+      ink_pixels = rp.kept_pixels;
       mask = std::move(rp.mask);
       image = true;
     }
@@ -328,6 +330,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   nlohmann::ordered_json j;
   j["input"] = job.input;
   j["points"] = input.points.size();
+  if (image) j["ink_pixels"] = ink_pixels;  // before contracted points within a cell merged
   j["total_mass"] = input.total_mass();
   j["vertices"] = r.vertices.size();
   j["edges"] = r.edges.size();
