@@ -198,6 +198,14 @@ private:
     return w;
   }
 
+  // A new vertex at p, with no mass and no edges yet; its index.
+  int add_vertex(Vec2 p) {
+    r_.vertices.push_back(p);
+    r_.vertex_mass.push_back(0);
+    inc_.emplace_back();
+    return static_cast<int>(r_.vertices.size()) - 1;
+  }
+
   // Splits edge e at parameter t by vertex v (already at the split point): e keeps (a, v), a new
   // edge takes (v, b), each with its share of the mass and costs.
   void split(int e, double t, int v) {
@@ -330,10 +338,7 @@ size_t Graph::snap_ends() {
       if (adjacent || crosses(pv, pos(w), v, w, {ev})) continue;
     } else {
       if (crosses(pv, best_p, v, -1, {ev, best})) continue;
-      w = static_cast<int>(r_.vertices.size());
-      r_.vertices.push_back(best_p);
-      r_.vertex_mass.push_back(0);
-      inc_.emplace_back();
+      w = add_vertex(best_p);
       split(best, best_t, w);
     }
     // The end goes on to the stroke by a connecting edge, which carries no ink of its own; the
@@ -443,10 +448,7 @@ size_t Graph::bridge_ends() {
       link(e1.v, e2.v, w);
     } else if (b.kind == Kind::corner) {
       if (crosses(e1.p, b.at, e1.v, -1, {}) || crosses(b.at, e2.p, -1, e2.v, {})) continue;
-      const int c = static_cast<int>(r_.vertices.size());
-      r_.vertices.push_back(b.at);
-      r_.vertex_mass.push_back(0);
-      inc_.emplace_back();
+      const int c = add_vertex(b.at);
       link(e1.v, c, w);
       link(c, e2.v, w);
     } else {
@@ -838,15 +840,9 @@ size_t Graph::round_bends(std::span<const WeightedPoint> ink) {
     if (crosses(p1, p2, -1, -1, {ea, eb})) continue;
     // v's two edges are cut at the tangent points and v goes: the chord between them takes the
     // ink of the cut-off pieces.
-    const int v1 = static_cast<int>(r_.vertices.size());
-    r_.vertices.push_back(p1);
-    r_.vertex_mass.push_back(0);
-    inc_.emplace_back();
+    const int v1 = add_vertex(p1);
     split(ea, edge(ea).a == ia ? 1 - t / la : t / la, v1);
-    const int v2 = static_cast<int>(r_.vertices.size());
-    r_.vertices.push_back(p2);
-    r_.vertex_mass.push_back(0);
-    inc_.emplace_back();
+    const int v2 = add_vertex(p2);
     split(eb, edge(eb).a == v ? t / lb : 1 - t / lb, v2);
     remove_degree2(v);
     ++done;
@@ -897,10 +893,7 @@ size_t Graph::follow_curves(std::span<const WeightedPoint> ink) {
     if (std::abs(offset) < o_.curve_offset || std::abs(offset) > 0.25 * len) continue;
     const Vec2 m{mid.x + offset * nx, mid.y + offset * ny};
     if (crosses(a, m, edge(e).a, -1, {e}) || crosses(m, b, -1, edge(e).b, {e})) continue;
-    const int v = static_cast<int>(r_.vertices.size());
-    r_.vertices.push_back(m);
-    r_.vertex_mass.push_back(0);
-    inc_.emplace_back();
+    const int v = add_vertex(m);
     split(e, 0.5, v);
     ++done;
   }
