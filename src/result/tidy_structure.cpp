@@ -100,8 +100,8 @@ public:
   size_t drop_specks();
   size_t straighten(double deviation, double wiggle);
   size_t unfold();
-  size_t follow_curves(std::span<const WeightedPoint> ink);
-  size_t round_bends(std::span<const WeightedPoint> ink);
+  size_t follow_curves(std::span<const WeightedPoint> ink, const PointGrid& grid);
+  size_t round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid);
   void compact();
 
 private:
@@ -797,8 +797,7 @@ size_t Graph::unfold() {
 // from the vertex (a polygon's vertex cutting across a rounded bend, not a sharp corner), gives
 // way to the chord between the two points where a circle through that crossing touches its
 // edges. One turn becomes two of half the angle, on the curve's own scale.
-size_t Graph::round_bends(std::span<const WeightedPoint> ink) {
-  const PointGrid grid(ink, 4.0);
+size_t Graph::round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid) {
   const double cos_min = std::cos(o_.bend_min_turn * M_PI / 180), cos_max = std::cos(o_.curve_max_turn * M_PI / 180);
   size_t done = 0;
   const size_t nv = r_.vertices.size();
@@ -850,7 +849,7 @@ size_t Graph::round_bends(std::span<const WeightedPoint> ink) {
   return done;
 }
 
-size_t Graph::follow_curves(std::span<const WeightedPoint> ink) {
+size_t Graph::follow_curves(std::span<const WeightedPoint> ink, const PointGrid& grid) {
   // The edges to look at: both edges of every vertex of degree 2 that turns moderately.
   std::vector<char> look(r_.edges.size(), 0);
   const double cos_min = std::cos(o_.curve_min_turn * M_PI / 180), cos_max = std::cos(o_.curve_max_turn * M_PI / 180);
@@ -865,7 +864,6 @@ size_t Graph::follow_curves(std::span<const WeightedPoint> ink) {
     if (c < cos_min && c > cos_max) look[inc_[v][0]] = look[inc_[v][1]] = 1;
   }
   if (std::none_of(look.begin(), look.end(), [](char c) { return c; })) return 0;
-  const PointGrid grid(ink, 4.0);
   size_t done = 0;
   for (size_t ei = 0; ei < look.size(); ++ei) {
     const int e = static_cast<int>(ei);
@@ -1017,8 +1015,9 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.fold > 0) stats.unfolded = g.unfold();
   if (options.speck > 0) stats.specks = g.drop_specks();
   if (options.curve_offset > 0 && !ink.empty()) {
-    if (options.bend_min_turn > 0) stats.rounded = g.round_bends(ink);
-    stats.curved = g.follow_curves(ink);
+    const PointGrid grid(ink, 4.0);  // the ink, for both steps
+    if (options.bend_min_turn > 0) stats.rounded = g.round_bends(ink, grid);
+    stats.curved = g.follow_curves(ink, grid);
   }
   g.compact();
   return stats;
