@@ -323,6 +323,32 @@ TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+// Candidates ruled out by their lower bounds are ones that could not have been chosen: the run
+// is the same with the bounds off, with fewer full simulations.
+TEST(Reconstruct, PruningByBoundsKeepsTheResult) {
+  auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 5000);
+  add_noise(points, 0.3, 17);
+  for (size_t sample : {size_t{10}, size_t{0}}) {
+    ReconstructOptions o = target(30, 5);
+    o.sample_size = sample;
+    o.prune_by_bounds = true;
+    const ReconstructResult on = reconstruct(points, o);
+    o.prune_by_bounds = false;
+    const ReconstructResult off = reconstruct(points, o);
+    ASSERT_EQ(on.result.vertices.size(), off.result.vertices.size());
+    for (size_t i = 0; i < on.result.vertices.size(); ++i) {
+      EXPECT_EQ(on.result.vertices[i].x, off.result.vertices[i].x);
+      EXPECT_EQ(on.result.vertices[i].y, off.result.vertices[i].y);
+    }
+    EXPECT_EQ(on.result.edges.size(), off.result.edges.size());
+    EXPECT_EQ(on.result.cost, off.result.cost);
+    EXPECT_EQ(on.stats.collapses, off.stats.collapses);
+    EXPECT_GT(on.stats.pruned, 0u);
+    EXPECT_EQ(off.stats.pruned, 0u);
+    EXPECT_LT(on.stats.simulations, off.stats.simulations);
+  }
+}
+
 // Degenerate inputs have a defined outcome.
 TEST(Reconstruct, DegenerateInputs) {
   EXPECT_THROW(reconstruct({}, target(3)), InvalidInput);

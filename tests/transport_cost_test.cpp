@@ -98,6 +98,33 @@ TEST(TransportCost, TangentialCostIsTheOptimal1dTransport) {
   }
 }
 
+// The moment bound of the 1-D transport never exceeds it (against brute force), is reached by
+// one atom at the centre, and is not trivial: atoms all at one end are most of the way there.
+TEST(TransportCost, MomentBoundIsBelowThe1dTransport) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), mass(0.1, 3);
+  for (int trial = 0; trial < 300; ++trial) {
+    const double width = trial % 10 == 0 ? 0 : 2 * std::abs(u(rng));
+    const int n = 1 + trial % 17;
+    std::vector<Atom1d> atoms;
+    double m0 = 0, m1 = 0, m2 = 0;
+    for (int i = 0; i < n; ++i) {
+      // Spread over the support, or clumped in a corner of it (the bound's hard case).
+      const double x = trial % 3 == 0 ? 0.3 + 1e-4 * u(rng) : 1.5 * u(rng);
+      atoms.push_back({x, mass(rng)});
+      m0 += atoms.back().m; m1 += atoms.back().m * x; m2 += atoms.back().m * x * x;
+    }
+    const double exact = brute_force_1d(atoms, -width / 2, width / 2, 100000);
+    const double bound = uniform_transport_1d_bound(m0, m1, m2, width);
+    EXPECT_GE(bound, 0);
+    EXPECT_LE(bound, exact * (1 + 1e-6) + 1e-12) << "trial " << trial;
+  }
+  EXPECT_NEAR(uniform_transport_1d_bound(2, 0, 0, 3), 2 * 9.0 / 12, 1e-12);  // one atom at the centre
+  const std::vector<Atom1d> end = {{0.5, 1}, {0.5, 1}, {0.5, 1}};
+  std::vector<Atom1d> sorted = end;
+  EXPECT_NEAR(uniform_transport_1d_bound(3, 1.5, 0.75, 1), uniform_transport_1d(sorted, 1), 1e-12);
+}
+
 // The normal cost (Eq. 2.4) is the sum of m_i times the squared distance to the segment.
 TEST(TransportCost, NormalCostIsTheSquaredDistanceToTheSegment) {
   std::mt19937_64 rng(8);

@@ -357,6 +357,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["tolerance_rejections"] = res.stats.tolerance_rejections;
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
+  j["pruned_by_bounds"] = res.stats.pruned;
   if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)

@@ -50,6 +50,7 @@ struct ReconstructOptions {
   double width_slack = 0.25;       //!< WidthModel::Prior: an edge's width stays in [(1 - s) w, (1 + s) w]
   uint64_t seed = 1;               //!< seed of every random choice
   unsigned threads = 0;            //!< threads simulating candidate collapses (same result for any count); 0: the cores, at most 8
+  bool prune_by_bounds = true;     //!< to a vertex target: skip candidates a cheap lower bound rules out (same result; false to compare)
   bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
   //! Called now and then with (collapses done, collapses expected); may be empty.
@@ -105,6 +106,7 @@ struct ReconstructStats {
   size_t relocations = 0;        //!< vertex moves accepted (Sec. 3.4)
   size_t simulations = 0;        //!< collapses simulated
   size_t blocked = 0;            //!< simulated collapses that flips could not make valid
+  size_t pruned = 0;             //!< collapses not simulated in full: a lower bound of their cost change ruled them out
   size_t tolerance_rejections = 0; //!< simulated collapses rejected by the tolerance
   size_t known_failures = 0;     //!< collapses not simulated again: they failed and nothing near them changed since
   double seconds_triangulate = 0;  //!< Delaunay and the initial plan

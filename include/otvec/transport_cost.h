@@ -76,6 +76,14 @@ double uniform_transport_1d(std::span<const Atom1d> sorted, double width);
 //! \param sorted atoms sorted by coordinate
 double optimal_width_1d(std::span<const Atom1d> sorted);
 
+//! \brief A lower bound of uniform_transport_1d from the atoms' first two moments, unsorted:
+//! M ((mean - 0)^2 + (deviation - width / sqrt 12)^2) (Gelbrich's bound on W2 with a uniform measure).
+//! \param mass M, the atoms' total mass (> 0)
+//! \param moment1 sum of m_i x_i, coordinates relative to the centre of the support
+//! \param moment2 sum of m_i x_i^2
+//! \param width length of the support, >= 0
+double uniform_transport_1d_bound(double mass, double moment1, double moment2, double width);
+
 //! The widths an edge's measure may take (width-aware transport); {0, 0} is the thesis's bare segment.
 struct WidthRange {
   double min = 0;  //!< smallest width, >= 0

@@ -2,7 +2,7 @@
 //
 // State. Every input point (coincident points merged) is assigned to one edge of the
 // triangulation, its nearest among the edges considered when it was last reassigned (Sec. 2.4);
-// each edge record keeps the list of its points and the cheaper of the two plans of Sec. 2.4:
+// each edge record keeps its points (a run of the sample pool) and the cheaper of the two plans of Sec. 2.4:
 // "solid" (the points go onto the edge's uniform measure) or "to endpoints" (each point goes to
 // its nearest endpoint, which makes it part of that vertex's measure). Since both plans are local
 // to one edge, the squared total cost of Eq. 2.6 is the sum of the records' costs. An edge with
@@ -12,7 +12,9 @@
 // A half-edge collapse (src -> dst) re-triangulates the star polygon of src without src: first
 // the flips of Sec. 3.3.1 (on the ring polygon alone), then a fan from dst. The points of every
 // edge of the old star are reassigned to their nearest edge of the new triangles, and the change
-// of cost is delta = (new cost of those edges) - (old cost of the star's edges).
+// of cost is delta = (new cost of those edges) - (old cost of the star's edges). To a vertex
+// target, candidates are first bounded (their points assigned, no edge planned) and planned in
+// the order of their bounds until no bound is below the best delta found.
 #include "transport/engine.h"
 
 #include "otvec/errors.h"
@@ -30,6 +32,9 @@
 
 #ifdef __SSE2__
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
 #endif
 
 namespace otvec::detail {
@@ -118,7 +123,7 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
       samples_.back().m += p.mass;
       samples_.back().wm += wm;
     } else {
-      samples_.push_back({p.x, p.y, p.mass, wm, -1});
+      samples_.push_back({p.x, p.y, p.mass, wm});
     }
     total_mass_ += p.mass;
   }
@@ -137,8 +142,9 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     for (std::size_t i : idx) sorted.push_back(samples_[i]);
     samples_.swap(sorted);
   }
+  distinct_ = samples_.size();
   stats_.input_points = points.size();
-  stats_.distinct_points = samples_.size();
+  stats_.distinct_points = distinct_;
 }
 
 int Engine::new_record(int a, int b) {
@@ -159,15 +165,42 @@ int Engine::new_record(int a, int b) {
 
 void Engine::free_record(int r) {
   records_[r].used = false;
-  records_[r].head = -1;
   records_[r].count = 0;
   free_records_.push_back(r);
 }
 
-void Engine::assign_to_record(int s, int r) {
-  samples_[s].next = records_[r].head;
-  records_[r].head = s;
-  records_[r].count++;
+// Puts the samples into the pool record by record, sample s going to record record_of[s]
+// (each record's run in decreasing s).
+void Engine::lay_out_samples(const std::vector<int>& record_of) {
+  for (EdgeRecord& rec : records_) rec.count = 0;
+  for (int r : record_of) records_[r].count++;
+  int first = 0;
+  for (EdgeRecord& rec : records_) { rec.first = first; first += rec.count; rec.count = 0; }
+  std::vector<Sample> laid;
+  laid.reserve(3 * distinct_ + 1024);  // a commit adds at most distinct_ before compaction
+  laid.resize(samples_.size());
+  for (size_t s = samples_.size(); s-- > 0;) {
+    EdgeRecord& rec = records_[record_of[s]];
+    laid[rec.first + rec.count++] = samples_[s];
+  }
+  samples_.swap(laid);
+}
+
+// Drops the runs of the pool that no record holds any more, keeping every run's order (hence
+// every sum over it, and the results).
+void Engine::compact_samples() {
+  std::vector<Sample>& laid = spare_samples_;  // the pool before last, its pages still mapped
+  laid.clear();
+  laid.reserve(3 * distinct_ + 1024);
+  for (EdgeRecord& rec : records_) {
+    if (!rec.used || rec.count == 0) continue;
+    const int first = static_cast<int>(laid.size());
+    laid.insert(laid.end(), samples_.begin() + rec.first, samples_.begin() + rec.first + rec.count);
+    rec.first = first;
+  }
+  if (laid.size() != distinct_) throw std::logic_error("compact_samples: a sample is on no edge, or on two");
+  samples_.swap(laid);
+  ++version_;  // the workspaces' collected points name samples by their old places
 }
 
 // --- Set-up (Sec. 3.2 and 3.6.1) ------------------------------------------------------------
@@ -300,11 +333,12 @@ void Engine::build_initial_triangulation() {
   if (subset) for (int i : chosen) in_t0[i] = 1;
   size_t k = 0;
   FaceHandle hint;
+  std::vector<int> record_of(n);
   for (size_t s = 0; s < n; ++s) {
     if (in_t0[s]) {
       VertexHandle v = vh_[4 + k++];
       FaceHandle f = v->face();
-      assign_to_record(static_cast<int>(s), f->info()[Triangulation::cw(f->index(v))]);
+      record_of[s] = f->info()[Triangulation::cw(f->index(v))];
       continue;
     }
     const Point p(samples_[s].x, samples_[s].y);
@@ -325,8 +359,9 @@ void Engine::build_initial_triangulation() {
       FaceHandle g = v->face();
       best = g->info()[Triangulation::cw(g->index(v))];
     }
-    assign_to_record(static_cast<int>(s), best);
+    record_of[s] = best;
   }
+  lay_out_samples(record_of);
   for (size_t r = 0; r < records_.size(); ++r) refresh_record(static_cast<int>(r));
   stamp_.assign(nv, 0);
   changed_at_.assign(nv, 0);
@@ -381,7 +416,7 @@ EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
 // The plan of a record's edge for the points it holds.
 EdgePlan Engine::plan_record(Workspace& w, const EdgeRecord& rec) {
   w.edge_points.clear();
-  for (int s = rec.head; s >= 0; s = samples_[s].next) w.edge_points.push_back(s);
+  for (int s = rec.first; s < rec.first + rec.count; ++s) w.edge_points.push_back(s);
   return plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
 }
 
@@ -426,9 +461,50 @@ static void keep_nearer(const Workspace::SegmentData& g, int64_t i, const double
   }
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// keep_nearer four points at a time, for processors with AVX2 (chosen at run time). Without
+// FMA, so that every product and sum is rounded as in keep_nearer: the same results.
+__attribute__((target("avx2"))) static void keep_nearer_avx2(const Workspace::SegmentData& g, int64_t i,
+                                                            const double* __restrict xs, const double* __restrict ys,
+                                                            int n, double* __restrict bd, int64_t* __restrict bi) {
+  int k = 0;
+  const __m256d ax = _mm256_set1_pd(g.ax), ay = _mm256_set1_pd(g.ay), ex = _mm256_set1_pd(g.ex), ey = _mm256_set1_pd(g.ey);
+  const __m256d il = _mm256_set1_pd(g.inv_len2), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  const __m256i index = _mm256_set1_epi64x(i);
+  for (; k + 4 <= n; k += 4) {
+    const __m256d qx = _mm256_sub_pd(_mm256_loadu_pd(xs + k), ax), qy = _mm256_sub_pd(_mm256_loadu_pd(ys + k), ay);
+    __m256d u = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(qx, ex), _mm256_mul_pd(qy, ey)), il);
+    u = _mm256_min_pd(_mm256_max_pd(u, zero), one);
+    const __m256d dx = _mm256_sub_pd(qx, _mm256_mul_pd(u, ex)), dy = _mm256_sub_pd(qy, _mm256_mul_pd(u, ey));
+    const __m256d d = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    const __m256d old = _mm256_loadu_pd(bd + k);
+    const __m256i closer = _mm256_castpd_si256(_mm256_cmp_pd(d, old, _CMP_LT_OQ));
+    const __m256i was = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bi + k));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bi + k), _mm256_blendv_epi8(was, index, closer));
+    _mm256_storeu_pd(bd + k, _mm256_min_pd(d, old));
+  }
+  if (k < n) keep_nearer(g, i, xs + k, ys + k, n - k, bd + k, bi + k);
+}
+
+static const bool kHaveAvx2 = __builtin_cpu_supports("avx2");
+#else
+static constexpr bool kHaveAvx2 = false;
+#endif
+
 // Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
 // chooses each edge's plan (second step). Returns the squared cost of the region.
 double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
+  if (!assign_region(w)) {
+    within_tolerance = false;
+    return kInf;
+  }
+  return plan_region(w, within_tolerance);
+}
+
+// The first step of evaluate_region: each collected sample to its nearest edge of w.region,
+// giving each region edge its count, mass and sum of squared distances. Returns false when the
+// region already breaks the normal tolerance (or has points and no edge to take them).
+bool Engine::assign_region(Workspace& w) {
   const int ne = static_cast<int>(w.region.size());
   const int ns = static_cast<int>(w.collected.size());
   w.assign.resize(ns);
@@ -445,23 +521,29 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
       w.segments.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
   }
-  if (w.segments.empty() && ns > 0) {  // points, and only edges between pins to take them
-    within_tolerance = false;
-    return kInf;
-  }
+  if (w.segments.empty() && ns > 0) return false;  // points, and only edges between pins to take them
   for (RegionEdge& e : w.region) {
     e.count = 0; e.mass = 0; e.bound = 0;
     e.kept = e.record >= 0 && e.a != w.moved && e.b != w.moved;
   }
-  // Segment by segment, each point keeping the nearest so far (the first of equals): the
-  // inner loop runs over the points' coordinates side by side.
-  w.best_d.assign(ns, kInf);
-  w.best_segment.assign(ns, 0);
+  w.best_d.resize(ns);
+  w.best_segment.resize(ns);
   double* __restrict bd = w.best_d.data();
   int64_t* __restrict bi = w.best_segment.data();
   const double* __restrict xs = w.collected_x.data();
   const double* __restrict ys = w.collected_y.data();
-  for (int i = 0; i < static_cast<int>(w.segments.size()); ++i) keep_nearer(w.segments[i], i, xs, ys, ns, bd, bi);
+  // Segment by segment, each point keeping the nearest so far (the first of equals): the
+  // inner loop runs over the points' coordinates side by side.
+  std::fill(bd, bd + ns, kInf);
+  std::fill(bi, bi + ns, 0);
+  const int nseg = static_cast<int>(w.segments.size());
+  if (kHaveAvx2) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    for (int i = 0; i < nseg; ++i) keep_nearer_avx2(w.segments[i], i, xs, ys, ns, bd, bi);
+#endif
+  } else {
+    for (int i = 0; i < nseg; ++i) keep_nearer(w.segments[i], i, xs, ys, ns, bd, bi);
+  }
   for (int k = 0; k < ns; ++k) {
     const int best = w.segments[bi[k]].edge;
     w.assign[k] = best;
@@ -480,16 +562,57 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
   // known before any edge is planned.
   if (tn2 > 0 && opt_.width_model == WidthModel::None) {
     for (const RegionEdge& e : w.region)
-      if (e.count > 0 && e.bound > tn2 * e.mass) {
-        within_tolerance = false;
-        return kInf;
-      }
+      if (e.count > 0 && e.bound > tn2 * e.mass) return false;
   }
   int first = 0;
   for (RegionEdge& e : w.region) {
     if (e.kept && e.count != records_[e.record].count) e.kept = false;  // and all of them
     e.first = first; first += e.count; e.count = 0;
   }
+  return true;
+}
+
+// After assign_region, without bands: a lower bound of the squared cost plan_region would give,
+// without sorting. A kept edge costs what its record says. Another edge costs at least the
+// cheaper of its two plans' bounds: the endpoints' plan exactly (each point to the nearer end);
+// the solid plan its points' squared distances to the segment (the normal part) plus a lower
+// bound of the tangential part, the 1-D transport of their projections onto the uniform measure
+// on the segment: for two measures of means m1, m2 and deviations s1, s2, W2^2 >= M ((m1 - m2)^2
+// + (s1 - s2)^2) (Gelbrich's bound), here with m2 = |e| / 2, s2 = |e| / sqrt(12).
+double Engine::region_bound(Workspace& w) {
+  const int ns = static_cast<int>(w.collected.size());
+  const int64_t* bi = w.best_segment.data();
+  const double* xs = w.collected_x.data();
+  const double* ys = w.collected_y.data();
+  for (RegionEdge& e : w.region) { e.su = 0; e.suu = 0; e.ends = 0; }
+  for (int k = 0; k < ns; ++k) {
+    const Workspace::SegmentData& g = w.segments[bi[k]];
+    RegionEdge& e = w.region[g.edge];
+    const double m = samples_[w.collected[k]].m;
+    const double qx = xs[k] - g.ax, qy = ys[k] - g.ay;
+    const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
+    const double rx = qx - g.ex, ry = qy - g.ey;
+    e.su += m * u;
+    e.suu += m * u * u;
+    e.ends += m * std::min(qx * qx + qy * qy, rx * rx + ry * ry);
+  }
+  double bound = 0;
+  for (const RegionEdge& e : w.region) {
+    if (e.kept) { bound += records_[e.record].cost(); continue; }
+    if (!(e.mass > 0) || is_pin(e.a) || is_pin(e.b)) { bound += e.bound; continue; }
+    // In units of the edge's length, about its middle: sum m (u - 1/2) and sum m (u - 1/2)^2.
+    const double len2 = CGAL::squared_distance(pos(e.a), pos(e.b));
+    const double m1 = e.su - 0.5 * e.mass, m2 = e.suu - e.su + 0.25 * e.mass;
+    const double tangential = len2 * uniform_transport_1d_bound(e.mass, m1, m2, 1.0);
+    bound += std::min(e.bound + tangential, e.ends);
+  }
+  return bound;
+}
+
+// The second step of evaluate_region, after assign_region: each region edge's plan for its
+// samples. Returns the squared cost of the region.
+double Engine::plan_region(Workspace& w, bool& within_tolerance) {
+  const int ns = static_cast<int>(w.collected.size());
   w.bucket.resize(ns);
   for (int k = 0; k < ns; ++k) {
     RegionEdge& e = w.region[w.assign[k]];
@@ -535,13 +658,18 @@ void Engine::commit_region(Workspace& w) {
   for (RegionEdge& e : w.region) {
     if (e.kept) continue;
     EdgeRecord& rec = records_[e.record];
-    rec.head = -1;
-    rec.count = 0;
-    for (int k = 0; k < e.count; ++k) assign_to_record(w.bucket[e.first + k], e.record);
+    // A new run at the end of the pool, in the bucket's order reversed.
+    rec.first = static_cast<int>(samples_.size());
+    rec.count = e.count;
+    for (int k = e.count; k-- > 0;) {
+      const Sample q = samples_[w.bucket[e.first + k]];
+      samples_.push_back(q);
+    }
     rec.squared_cost = e.plan.cost();
     rec.solid = e.plan.solid;
     rec.tolerable = e.tolerable;
   }
+  if (samples_.size() > 2 * distinct_ + 1024) compact_samples();
 }
 
 // --- Collapse (Sec. 3.3 and 3.3.1) -------------------------------------------------------------
@@ -602,18 +730,23 @@ bool Engine::make_collapsible(Workspace& w, int src, int dst) {
 // src -1: collected afresh.
 double Engine::collect_points(Workspace& w, int src) {
   if (src >= 0 && w.collected_src == src && w.collected_version == version_) return w.collected_cost;
-  w.collected.clear();
-  w.collected_record.clear();
-  w.collected_x.clear();
-  w.collected_y.clear();
+  size_t total = 0;
+  for (int r : w.star_records) total += records_[r].count;
+  w.collected.resize(total);
+  w.collected_record.resize(total);
+  w.collected_x.resize(total);
+  w.collected_y.resize(total);
   w.collected_cost = 0;
+  size_t k = 0;
   for (int r : w.star_records) {
-    w.collected_cost += records_[r].cost();
-    for (int s = records_[r].head; s >= 0; s = samples_[s].next) {
-      w.collected.push_back(s);
-      w.collected_record.push_back(r);
-      w.collected_x.push_back(samples_[s].x);
-      w.collected_y.push_back(samples_[s].y);
+    const EdgeRecord& rec = records_[r];
+    w.collected_cost += rec.cost();
+    const Sample* run = samples_.data() + rec.first;
+    for (int j = 0; j < rec.count; ++j, ++k) {
+      w.collected[k] = rec.first + j;
+      w.collected_record[k] = r;
+      w.collected_x[k] = run[j].x;
+      w.collected_y[k] = run[j].y;
     }
   }
   w.collected_src = src;
@@ -623,8 +756,10 @@ double Engine::collect_points(Workspace& w, int src) {
 
 // Simulates the collapse of src onto dst: fills the work area and gives delta, the change of
 // the squared total cost. Returns false when the collapse is not possible or not within tolerance.
-bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
-  ++w.simulations;
+// With `pending` (no bands): delta is only a lower bound of it, found before the edges are
+// planned and lowered by a margin for rounding, and `pending` keeps what complete_collapse needs.
+bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending) {
+  if (!pending) ++w.simulations;
   collect_star(vh_[src], w.star);
   const int k = static_cast<int>(w.star.ring.size());
   w.poly.resize(k);
@@ -663,6 +798,19 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
     if (a != dst && b != dst) w.triangles.push_back({{vh_[dst], vh_[a], vh_[b]}});
     if (i != jd && i != (jd + 1) % m && i != (jd + m - 1) % m) w.region.push_back({dst, a, -1});
   }
+  if (pending) {
+    if (!assign_region(w)) {
+      ++w.tolerance_rejections;
+      return false;
+    }
+    const double bound = region_bound(w);
+    delta = bound - old_cost - 1e-6 * (std::abs(bound) + std::abs(old_cost));
+    pending->region = w.region;
+    pending->assign = w.assign;
+    pending->collected = w.collected;
+    pending->old_cost = old_cost;
+    return true;
+  }
   bool ok = true;
   const double new_cost = evaluate_region(w, ok);
   if (!ok) {
@@ -673,31 +821,91 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta) {
   return true;
 }
 
+// Completes a simulation that simulate_collapse bounded: plans the edges, gives the delta.
+bool Engine::complete_collapse(Workspace& w, const PendingCollapse& pending, double& delta) {
+  ++w.simulations;
+  w.region = pending.region;
+  w.assign = pending.assign;
+  w.collected = pending.collected;
+  w.collected_src = -1;  // w.collected_x and _y are another star's now
+  bool ok = true;
+  const double new_cost = plan_region(w, ok);
+  if (!ok) {
+    ++w.tolerance_rejections;
+    return false;
+  }
+  delta = new_cost - pending.old_cost;
+  return true;
+}
+
 // Simulates every collapse of candidates_, on several threads when stars hold enough points to
-// pay for it. The results do not depend on the thread count.
+// pay for it. The results do not depend on the thread count. Without bands, a cheap lower bound
+// of every candidate's delta comes first; then the candidates are simulated in full in the order
+// of their bounds, until the next bound exceeds the best delta found: those left cannot be the
+// best (nor tie with it), so the choice is the same as if all had been simulated.
 void Engine::simulate_candidates() {
   // Those that failed before with nothing changed near them fail again: not simulated.
   todo_.clear();
   for (int i = 0; i < static_cast<int>(candidates_.size()); ++i) {
     Candidate& c = candidates_[i];
     c.ok = false;
+    c.pruned = false;
     if (known_to_fail(c.src, c.ring_index)) ++stats_.known_failures;
     else todo_.push_back(i);
   }
   const int n = static_cast<int>(todo_.size());
-  auto one = [this](int i, int t) {
-    Candidate& c = candidates_[todo_[i]];
-    c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
-  };
   // About four edges' points are reassigned per simulation.
-  const double star_points = 4.0 * static_cast<double>(samples_.size()) / static_cast<double>(std::max<size_t>(1, dense_.size()));
-  if (parallel_.threads() > 1 && n > 1 && samples_.size() >= kParallelMinPoints && star_points >= kParallelStarPoints) {
-    parallel_.run(n, one);
+  const double star_points = 4.0 * static_cast<double>(distinct_) / static_cast<double>(std::max<size_t>(1, dense_.size()));
+  const bool parallel = parallel_.threads() > 1 && distinct_ >= kParallelMinPoints && star_points >= kParallelStarPoints;
+  // mode 0: simulations in full; 1: bounded ones; 2: their completions.
+  auto each = [&](const std::vector<int>& which, int mode) {
+    auto one = [&](int i, int t) {
+      Candidate& c = candidates_[which[i]];
+      if (mode == 0) c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+      else if (mode == 1) c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.bound, &pending_[which[i]]);
+      else c.ok = complete_collapse(ws_[t], pending_[which[i]], c.delta);
+    };
+    const int k = static_cast<int>(which.size());
+    if (parallel && k > 1) parallel_.run(k, one);
+    else for (int i = 0; i < k; ++i) one(i, 0);
+  };
+  // Bounds first only to a vertex target, without tolerances: with them (measured on the
+  // samples' pages) the candidates of lowest bound often break the tolerance once planned, and
+  // the bounds cost more than the planning they save.
+  const bool by_target = !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0);
+  if (!opt_.prune_by_bounds || opt_.width_model != WidthModel::None || n < 3 || !by_target) {
+    each(todo_, 0);
   } else {
-    for (int i = 0; i < n; ++i) one(i, 0);
+    if (pending_.size() < candidates_.size()) pending_.resize(candidates_.size());
+    each(todo_, 1);
+    by_bound_.clear();
+    for (int i : todo_)
+      if (candidates_[i].ok) by_bound_.push_back(i);
+    std::sort(by_bound_.begin(), by_bound_.end(), [&](int a, int b) {
+      return candidates_[a].bound < candidates_[b].bound || (candidates_[a].bound == candidates_[b].bound && a < b);
+    });
+    double best = kInf;
+    size_t next = 0;
+    // Two at a time whatever the thread count, so that the counters do not depend on it.
+    constexpr size_t batch = 2;
+    for (;;) {
+      batch_.clear();
+      while (next < by_bound_.size() && batch_.size() < batch && !(candidates_[by_bound_[next]].bound > best))
+        batch_.push_back(by_bound_[next++]);
+      if (batch_.empty()) break;
+      each(batch_, 2);
+      for (int i : batch_)
+        if (candidates_[i].ok) best = std::min(best, candidates_[i].delta);
+    }
+    for (size_t k = next; k < by_bound_.size(); ++k) {
+      Candidate& c = candidates_[by_bound_[k]];
+      c.ok = false;
+      c.pruned = true;
+    }
+    ws_[0].pruned += by_bound_.size() - next;
   }
   for (int i : todo_)
-    if (!candidates_[i].ok) remember_failure(candidates_[i].src, candidates_[i].ring_index);
+    if (!candidates_[i].ok && !candidates_[i].pruned) remember_failure(candidates_[i].src, candidates_[i].ring_index);
 }
 
 bool Engine::known_to_fail(int src, int ring_index) const {
@@ -760,7 +968,7 @@ bool Engine::optimal_position(int v, Vec2& out) {
     const EdgeRecord& rec = records_[r];
     const int b = w.star.ring[i]->info();
     const Point pb = pos(b);
-    for (int s = rec.head; s >= 0; s = samples_[s].next) {
+    for (int s = rec.first; s < rec.first + rec.count; ++s) {
       const Sample& q = samples_[s];
       if (!rec.solid) {
         // Points sent to v: Eq. 2.3.
@@ -1031,6 +1239,7 @@ ReconstructResult Engine::run() {
     stats_.simulations += w.simulations;
     stats_.blocked += w.blocked;
     stats_.tolerance_rejections += w.tolerance_rejections;
+    stats_.pruned += w.pruned;
   }
   stats_.seconds_simplify = seconds_since(t1);
   if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
@@ -1092,9 +1301,9 @@ Reconstruction Engine::extract(size_t target) {
       continue;
     }
     normal += rec.squared_cost;
-    if (rec.head < 0) continue;
+    if (rec.count == 0) continue;
     const Point pa = pos(rec.a), pb = pos(rec.b);
-    for (int s = rec.head; s >= 0; s = samples_[s].next) {
+    for (int s = rec.first; s < rec.first + rec.count; ++s) {
       const Sample& q = samples_[s];
       const double da = is_pin(rec.a) ? kInf : distance2(q.x, q.y, pa);
       const double db = is_pin(rec.b) ? kInf : distance2(q.x, q.y, pb);

@@ -17,14 +17,13 @@ namespace otvec::detail {
 struct Sample {
   double x, y, m;
   double wm;  // mass times the point's stroke width (0 without widths)
-  int next;
 };
 
 // What an edge of the triangulation carries: its points and the plan of Sec. 2.4 for them.
 // (Kept small: there are about three per input point. The parts of a solid edge's cost are
 // computed again when the result is extracted.)
 struct EdgeRecord {
-  int head = -1;   // first sample on this edge, -1 when none
+  int first = 0;   // its samples: samples_[first, first + count)
   int count = 0;
   int a = -1, b = -1;  // vertex ids
   double squared_cost = 0;  // of the chosen plan
@@ -42,9 +41,18 @@ struct RegionEdge {
   int count = 0;
   double mass = 0;   // of those samples
   double bound = 0;  // sum of mass times squared distance to the segment
+  double su = 0, suu = 0, ends = 0;  // bound_only: sums of m u, m u^2 (u along the segment in [0, 1]) and m times squared distance to the nearer end
   bool kept = false; // keeps its record's endpoints and points, hence its plan
   EdgePlan plan = {};  // (when not kept)
   bool tolerable = true;
+};
+
+// What a bounded simulation keeps for Engine::complete_collapse: the region as assign_region
+// left it, and the samples and their edges.
+struct PendingCollapse {
+  std::vector<RegionEdge> region;
+  std::vector<int> assign, collected;
+  double old_cost = 0;
 };
 
 // The work area of one simulation (no allocation once warmed up); one per thread.
@@ -73,7 +81,7 @@ struct Workspace {
   std::vector<Atom1d> atoms;
   struct Blocking { int index; double d; };
   std::vector<Blocking> blocking;
-  size_t simulations = 0, blocked = 0, tolerance_rejections = 0;  // counters, summed at the end
+  size_t simulations = 0, blocked = 0, tolerance_rejections = 0, pruned = 0;  // counters, summed at the end
 };
 
 class Engine {
@@ -89,19 +97,24 @@ private:
   void build_initial_triangulation();
   int new_record(int a, int b);
   void free_record(int r);
-  void assign_to_record(int sample, int record);
+  void lay_out_samples(const std::vector<int>& record_of);
+  void compact_samples();
   void refresh_record(int r);
   EdgePlan plan_record(Workspace& w, const EdgeRecord& rec);
 
   // --- costs of one edge, and of a region (Sec. 2.3-2.4)
   EdgePlan plan_edge(Workspace& w, int a, int b, const int* samples, int n);
   double evaluate_region(Workspace& w, bool& within_tolerance);
+  bool assign_region(Workspace& w);
+  double region_bound(Workspace& w);
+  double plan_region(Workspace& w, bool& within_tolerance);
   bool tolerable(const EdgePlan& plan) const;
   void commit_region(Workspace& w);
 
   // --- collapse (Sec. 3.3, 3.3.1)
   double collect_points(Workspace& w, int src);
-  bool simulate_collapse(Workspace& w, int src, int dst, double& delta);
+  bool simulate_collapse(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending = nullptr);
+  bool complete_collapse(Workspace& w, const PendingCollapse& pending, double& delta);
   void simulate_candidates();
   bool make_collapsible(Workspace& w, int src, int dst);
   bool apply_collapse(int src, int dst);
@@ -126,7 +139,11 @@ private:
   void check_validity() const;
 
   ReconstructOptions opt_;
+  // Every edge's samples side by side, in one pool: an edge whose points change gets a new run
+  // at the end, and compact_samples() drops the old runs once they take as much room as the live.
   std::vector<Sample> samples_;
+  std::vector<Sample> spare_samples_;  // the other pool of compact_samples()
+  size_t distinct_ = 0;  // live samples (distinct input points)
   double total_mass_ = 0;
   size_t input_points_ = 0;
 
@@ -161,7 +178,15 @@ private:
   std::vector<uint64_t> relocation_failed_at_;  // 1 + the epoch of the last failed relocation, 0: none
   bool known_to_fail(int src, int ring_index) const;
   void remember_failure(int src, int ring_index);
-  struct Candidate { int src, dst, ring_index; double delta; bool ok; };
+  struct Candidate {
+    int src, dst, ring_index;
+    double delta;
+    bool ok;
+    double bound = 0;     // a lower bound of delta (simulate_collapse with a PendingCollapse)
+    bool pruned = false;  // not simulated in full: its bound exceeds another's delta
+  };
+  std::vector<int> by_bound_, batch_;
+  std::vector<PendingCollapse> pending_;  // by candidate
   std::vector<Candidate> candidates_;
 
   ReconstructStats stats_;

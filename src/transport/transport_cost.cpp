@@ -85,6 +85,18 @@ double optimal_width_1d(std::span<const Atom1d> sorted) {
   return std::max(0.0, 12.0 * s / total);
 }
 
+// W2^2 between two measures of mass M is at least M (|m1 - m2|^2 + (s1 - s2)^2), m the means
+// and s the standard deviations (Gelbrich 1990; in 1-D: the optimal plan is monotone, and
+// E[(X - Y)^2] = (m1 - m2)^2 + s1^2 + s2^2 - 2 cov(X, Y) with cov <= s1 s2). The uniform
+// measure on [-W/2, W/2] has mean 0 and deviation W / sqrt 12.
+double uniform_transport_1d_bound(double mass, double moment1, double moment2, double width) {
+  if (!(mass > 0)) return 0;
+  const double mean = moment1 / mass;
+  const double deviation = std::sqrt(std::max(0.0, moment2 / mass - mean * mean));
+  const double gap = deviation - width * std::sqrt(1.0 / 12);
+  return mass * (mean * mean + gap * gap);
+}
+
 namespace {
 void sort_atoms(std::span<Atom1d> atoms) {
   std::sort(atoms.begin(), atoms.end(), [](const Atom1d& p, const Atom1d& q) { return p.x < q.x; });
