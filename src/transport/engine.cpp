@@ -486,9 +486,14 @@ __attribute__((target("avx2"))) static void keep_nearer_avx2(const Workspace::Se
   if (k < n) keep_nearer(g, i, xs + k, ys + k, n - k, bd + k, bi + k);
 }
 
-static const bool kHaveAvx2 = __builtin_cpu_supports("avx2");
+// Whether the processor has AVX2 (asked once; __builtin_cpu_init first, as a static
+// initializer may run before libgcc's own).
+static bool have_avx2() {
+  static const bool yes = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return yes;
+}
 #else
-static constexpr bool kHaveAvx2 = false;
+static bool have_avx2() { return false; }
 #endif
 
 // Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
@@ -537,7 +542,7 @@ bool Engine::assign_region(Workspace& w) {
   std::fill(bd, bd + ns, kInf);
   std::fill(bi, bi + ns, 0);
   const int nseg = static_cast<int>(w.segments.size());
-  if (kHaveAvx2) {
+  if (have_avx2()) {
 #if defined(__x86_64__) && defined(__GNUC__)
     for (int i = 0; i < nseg; ++i) keep_nearer_avx2(w.segments[i], i, xs, ys, ns, bd, bi);
 #endif
