@@ -503,7 +503,7 @@ double Engine::evaluate_region(Workspace& w, bool& within_tolerance) {
     within_tolerance = false;
     return kInf;
   }
-  return plan_region(w, within_tolerance);
+  return plan_region(w, w.region, w.assign, w.collected, within_tolerance);
 }
 
 // The first step of evaluate_region: each collected sample to its nearest edge of w.region,
@@ -615,17 +615,18 @@ double Engine::region_bound(Workspace& w) {
 }
 
 // The second step of evaluate_region, after assign_region: each region edge's plan for its
-// samples. Returns the squared cost of the region.
-double Engine::plan_region(Workspace& w, bool& within_tolerance) {
-  const int ns = static_cast<int>(w.collected.size());
+// samples (w's own region, or one a bounded simulation kept). Returns the squared cost of the region.
+double Engine::plan_region(Workspace& w, std::vector<RegionEdge>& region, const std::vector<int>& assign,
+                           const std::vector<int>& collected, bool& within_tolerance) {
+  const int ns = static_cast<int>(collected.size());
   w.bucket.resize(ns);
   for (int k = 0; k < ns; ++k) {
-    RegionEdge& e = w.region[w.assign[k]];
-    w.bucket[e.first + e.count++] = w.collected[k];
+    RegionEdge& e = region[assign[k]];
+    w.bucket[e.first + e.count++] = collected[k];
   }
   double total = 0;
   within_tolerance = true;
-  for (RegionEdge& e : w.region) {
+  for (RegionEdge& e : region) {
     if (e.kept) {
       const EdgeRecord& rec = records_[e.record];
       total += rec.cost();
@@ -827,14 +828,10 @@ bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta, Pe
 }
 
 // Completes a simulation that simulate_collapse bounded: plans the edges, gives the delta.
-bool Engine::complete_collapse(Workspace& w, const PendingCollapse& pending, double& delta) {
+bool Engine::complete_collapse(Workspace& w, PendingCollapse& pending, double& delta) {
   ++w.simulations;
-  w.region = pending.region;
-  w.assign = pending.assign;
-  w.collected = pending.collected;
-  w.collected_src = -1;  // w.collected_x and _y are another star's now
   bool ok = true;
-  const double new_cost = plan_region(w, ok);
+  const double new_cost = plan_region(w, pending.region, pending.assign, pending.collected, ok);
   if (!ok) {
     ++w.tolerance_rejections;
     return false;

@@ -41,7 +41,7 @@ struct RegionEdge {
   int count = 0;
   double mass = 0;   // of those samples
   double bound = 0;  // sum of mass times squared distance to the segment
-  double su = 0, suu = 0, ends = 0;  // bound_only: sums of m u, m u^2 (u along the segment in [0, 1]) and m times squared distance to the nearer end
+  double su = 0, suu = 0, ends = 0;  // region_bound: sums of m u, m u^2 (u along the segment in [0, 1]) and m times squared distance to the nearer end
   bool kept = false; // keeps its record's endpoints and points, hence its plan
   EdgePlan plan = {};  // (when not kept)
   bool tolerable = true;
@@ -107,14 +107,15 @@ private:
   double evaluate_region(Workspace& w, bool& within_tolerance);
   bool assign_region(Workspace& w);
   double region_bound(Workspace& w);
-  double plan_region(Workspace& w, bool& within_tolerance);
+  double plan_region(Workspace& w, std::vector<RegionEdge>& region, const std::vector<int>& assign,
+                     const std::vector<int>& collected, bool& within_tolerance);
   bool tolerable(const EdgePlan& plan) const;
   void commit_region(Workspace& w);
 
   // --- collapse (Sec. 3.3, 3.3.1)
   double collect_points(Workspace& w, int src);
   bool simulate_collapse(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending = nullptr);
-  bool complete_collapse(Workspace& w, const PendingCollapse& pending, double& delta);
+  bool complete_collapse(Workspace& w, PendingCollapse& pending, double& delta);
   void simulate_candidates();
   bool make_collapsible(Workspace& w, int src, int dst);
   bool apply_collapse(int src, int dst);
