@@ -45,8 +45,6 @@ public:
     generation_.fetch_add(1);
     generation_.notify_all();
     share(0, T);
-    // The others usually finish about when the caller does: spin a little before sleeping.
-    for (int spin = 0; spin < 20000 && pending_.load(std::memory_order_acquire) != 0; ++spin) {}
     for (int p = pending_.load(); p != 0; p = pending_.load()) pending_.wait(p);
     if (error_) std::rethrow_exception(error_);
   }
