@@ -358,7 +358,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
   j["pruned_by_bounds"] = res.stats.pruned;
-  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
+  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
@@ -419,8 +419,8 @@ int main(int argc, char** argv) {
   app.add_option("--width-model", s.width_model, "images: auto contracts each stroke onto its centerline; band gives "
                                                  "edges a measure as wide as their ink; none is the thesis's model")
       ->check(CLI::IsMember({"auto", "band", "none"}))->capture_default_str()->group(eng);
-  app.add_option("--tidy", s.tidy, "join ends that stop short of a stroke or of each other, merge junctions closer "
-                                   "than a stroke width, keep one of doubled strokes, prune shorter spurs and hooks: "
+  app.add_option("--tidy", s.tidy, "join ends that stop short of a stroke or of each other and paths that touch, "
+                                   "merge junctions closer than a stroke width, keep one of doubled strokes, prune shorter spurs and hooks: "
                                    "auto (images), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
   app.add_option("--max-width", s.max_width, "give edges a band measure of the optimal width up to W (point sets)")->group(eng);

@@ -2,9 +2,10 @@
 //! \file tidy.h
 //! Structure clean-up of a reconstruction's graph, at the scale of its strokes: hooks at ends
 //! go, dangling ends that stop short of a stroke join it (T- and X-junctions), ends across a gap
-//! in the ink join each other, junctions closer than a stroke width become one, doubled strokes
-//! become one, spurs shorter than a stroke width go, specks of ink become isolated vertices, and
-//! (given the ink) edges that cut across a curve are split at it. Plain data in and out.
+//! in the ink join each other, paths that pass over each other's ink join there, junctions
+//! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
+//! stroke width go, specks of ink become isolated vertices, and (given the ink) edges that cut
+//! across a curve are split at it. Plain data in and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
@@ -20,6 +21,7 @@ struct TidyOptions {
   double snap_ink_max = 20; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 3.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
+  double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
   double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
@@ -50,6 +52,7 @@ struct TidyStats {
   size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
   size_t undoubled = 0; //!< doubled chains removed
   size_t loops = 0;    //!< small loops (specks ringed by edges) removed
+  size_t crossed = 0;  //!< pairs of paths joined where they pass over one another's ink
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
   size_t straightened = 0; //!< kinks removed

@@ -1,6 +1,7 @@
 // Structure clean-up of a reconstruction's graph: trim hooks at ends, snap dangling ends onto
-// the stroke they stop short of, bridge gaps between ends, merge junctions closer than a stroke
-// width, keep one of two doubled chains, prune spurs shorter than a stroke width. Every change
+// the stroke they stop short of, bridge gaps between ends, join paths that pass over each
+// other's ink without meeting, merge junctions closer than a stroke width, keep one of two
+// doubled chains, prune spurs shorter than a stroke width. Every change
 // is checked against the edges around it (exact predicates) so that the output stays an
 // embedding.
 #include "otvec/tidy.h"
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -28,6 +30,7 @@ constexpr double kTouchMax = 2.0;   // ... and at most this many input units (a 
 constexpr double kFaint = 0.5;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
+constexpr double kCrossReach = 4;  // two vertices this many stroke widths apart along the edges are on one path
 constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
 
 // Do two segments that share an end point meet along a stretch, not only at a point?
@@ -92,6 +95,7 @@ public:
 
   size_t snap_ends();
   size_t bridge_ends();
+  size_t join_crossings();
   size_t trim_hooks();
   size_t undouble();
   size_t merge_junctions();
@@ -106,6 +110,7 @@ public:
 
 private:
   ResultEdge& edge(int e) { return r_.edges[e]; }
+  const ResultEdge& edge(int e) const { return r_.edges[e]; }
   bool alive(int e) const { return r_.edges[e].a >= 0; }
   Vec2 pos(int v) const { return r_.vertices[v]; }
   int degree(int v) const { return static_cast<int>(inc_[v].size()); }
@@ -197,6 +202,38 @@ private:
     }
     return w;
   }
+
+  // Is vertex `to` within path length `reach` of vertex `from` along the edges?
+  bool within_reach(int from, int to, double reach) const {
+    std::vector<std::pair<int, double>> seen{{from, 0.0}};  // few vertices: a short list
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    queue.push({0.0, from});
+    auto known = [&](int v) -> double* {
+      for (auto& [u, d] : seen)
+        if (u == v) return &d;
+      return nullptr;
+    };
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (v == to) return true;
+      if (d > *known(v)) continue;
+      for (int e : inc_[v]) {
+        const int u = other(e, v);
+        const double du = d + length(e);
+        if (du > reach) continue;
+        double* old = known(u);
+        if (old && *old <= du) continue;
+        if (old) *old = du; else seen.push_back({u, du});
+        queue.push({du, u});
+      }
+    }
+    return false;
+  }
+
+  // Is the chain `walk`, from an end to a junction, a spur to prune?
+  bool is_spur(const Walk& walk) const;
 
   // A new vertex at p, with no mass and no edges yet; its index.
   int add_vertex(Vec2 p) {
@@ -326,6 +363,8 @@ size_t Graph::snap_ends() {
       best = e, best_d = d, best_t = t, best_p = p;
     }
     if (best < 0) continue;
+    // A spur (a speck pulled onto the stroke, pruned later) does not reach across paper.
+    if (o_.spur > 0 && !over_ink(pv, best_p) && is_spur(walk_from(v))) continue;
     const ResultEdge g = edge(best);
     // Near an end of the edge: join that vertex instead of splitting the edge.
     const double to_a = dist(best_p, pos(g.a)), to_b = dist(best_p, pos(g.b));
@@ -465,6 +504,63 @@ size_t Graph::bridge_ends() {
       register_edge(f2);
     }
     used[b.i] = used[b.j] = 1;
+    ++done;
+  }
+  return done;
+}
+
+// Joins two paths that pass within a stroke width of each other over ink without meeting (a
+// crossing or a touching drawn as two bends that kiss): of each such pair of vertices (degree 2
+// or more, farther apart along the edges than kCrossReach widths), the closest pair is linked by
+// an edge without ink, closest pairs first, each vertex once; merge_junctions() then makes the
+// two one vertex.
+size_t Graph::join_crossings() {
+  if (!on_ink_) return 0;
+  struct Pair {
+    double d;
+    int a, b;
+  };
+  std::vector<Pair> pairs;
+  auto stroke = [&](int v) {
+    double w = 0;
+    for (int e : inc_[v]) w = std::max(w, width(e));
+    return w;
+  };
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) < 2) continue;
+    const Vec2 pv = pos(v);
+    const double reach_max = o_.cross * std::max(stroke(v), max_width_);
+    for (int e : edges_near(pv, pv, reach_max))
+      for (int u : {edge(e).a, edge(e).b}) {
+        if (u <= v || degree(u) < 2) continue;
+        const double d = dist(pv, pos(u)), w = std::max(stroke(v), stroke(u));
+        if (d <= 0 || d > o_.cross * w) continue;
+        pairs.push_back({d, v, u});
+      }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    return x.d != y.d ? x.d < y.d : std::make_pair(x.a, x.b) < std::make_pair(y.a, y.b);
+  });
+  pairs.erase(std::unique(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.a == y.a && x.b == y.b; }),
+              pairs.end());
+  std::vector<char> used(r_.vertices.size(), 0);
+  size_t done = 0;
+  for (const Pair& p : pairs) {
+    if (used[p.a] || used[p.b]) continue;
+    const double w = std::max(stroke(p.a), stroke(p.b));
+    if (within_reach(p.a, p.b, kCrossReach * w)) continue;
+    if (!over_ink(pos(p.a), pos(p.b)) || crosses(pos(p.a), pos(p.b), p.a, p.b, {})) continue;
+    ResultEdge l;
+    l.a = p.a;
+    l.b = p.b;
+    l.width = w;
+    const int n = static_cast<int>(r_.edges.size());
+    r_.edges.push_back(l);
+    inc_[p.a].push_back(n);
+    inc_[p.b].push_back(n);
+    register_edge(n);
+    used[p.a] = used[p.b] = 1;
     ++done;
   }
   return done;
@@ -674,6 +770,26 @@ size_t Graph::merge_junctions() {
   return done;
 }
 
+bool Graph::is_spur(const Walk& walk) const {
+  const int cur = walk.end, prev = walk.last_edge;
+  if (degree(cur) < 3) return false;
+  double w = 0, density = 0, mass = 0;
+  for (int f : inc_[cur])
+    if (f != prev && length(f) > 0) {
+      w = std::max(w, width(f));
+      density = std::max(density, edge(f).mass / length(f));
+    }
+  double area = 0;  // of the chain's stroke: length x width
+  for (int e : walk.edges) mass += edge(e).mass, area += inked(e) ? length(e) * width(e) : 0;
+  // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
+  // with far less ink per length than the stroke it hangs from.
+  const bool short_spur = walk.length <= o_.spur * w;
+  const bool faint_spur = walk.length <= kFaintReach * w && mass < kFaint * density * walk.length;
+  // A branch whose ink covers little of its own stroke: a chain of specks, any length.
+  const bool sparse_spur = mass < kSparse * area;
+  return short_spur || faint_spur || sparse_spur;
+}
+
 size_t Graph::prune_spurs() {
   size_t done = 0;
   const size_t nv = r_.vertices.size();
@@ -682,30 +798,12 @@ size_t Graph::prune_spurs() {
     if (degree(v) != 1) continue;
     // Walk to the first vertex that is not of degree 2.
     const Walk walk = walk_from(v);
-    const std::vector<int>& chain = walk.edges;
-    const int cur = walk.end, prev = walk.last_edge;
-    const double len = walk.length;
+    if (!is_spur(walk)) continue;
+    for (int e : walk.edges) kill_edge(e, walk.end);
     std::vector<int> verts = walk.inner;
     verts.push_back(v);
-    if (degree(cur) < 3) continue;
-    double w = 0, density = 0, mass = 0;
-    for (int f : inc_[cur])
-      if (f != prev && length(f) > 0) {
-        w = std::max(w, width(f));
-        density = std::max(density, edge(f).mass / length(f));
-      }
-    double area = 0;  // of the chain's stroke: length x width
-    for (int e : chain) mass += edge(e).mass, area += inked(e) ? length(e) * width(e) : 0;
-    // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
-    // with far less ink per length than the stroke it hangs from.
-    const bool short_spur = len <= o_.spur * w;
-    const bool faint_spur = len <= kFaintReach * w && mass < kFaint * density * len;
-    // A branch whose ink covers little of its own stroke: a chain of specks, any length.
-    const bool sparse_spur = mass < kSparse * area;
-    if (!short_spur && !faint_spur && !sparse_spur) continue;
-    for (int e : chain) kill_edge(e, cur);
     for (int u : verts) {
-      r_.vertex_mass[cur] += r_.vertex_mass[u];
+      r_.vertex_mass[walk.end] += r_.vertex_mass[u];
       r_.vertex_mass[u] = 0;
     }
     ++done;
@@ -1007,6 +1105,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.hook > 0) stats.hooks = g.trim_hooks();
   if (options.snap > 0) stats.snapped = g.snap_ends();
   if (options.bridge > 0) stats.bridged = g.bridge_ends();
+  if (options.cross > 0) stats.crossed = g.join_crossings();
   if (options.merge > 0) stats.merged = g.merge_junctions();
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
