@@ -323,6 +323,35 @@ TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+// On one thread the chosen collapse is applied from the work area of its simulation: the run is
+// the one that simulates it again, on multiple choice (by target and by tolerance) and with the
+// exhaustive queue, and the triangulation stays valid throughout.
+TEST(Reconstruct, ApplyingTheSimulatedCollapseKeepsTheResult) {
+  auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 3000);
+  add_noise(points, 0.3, 23);
+  for (int mode = 0; mode < 3; ++mode) {
+    ReconstructOptions o = target(mode == 1 ? 0 : 30, 9);
+    if (mode == 1) o.tolerance = 0.3;
+    if (mode == 2) o.sample_size = 0;
+    o.threads = 1;
+    o.validate = true;
+    o.reuse_simulations = true;
+    const ReconstructResult on = reconstruct(points, o);
+    o.reuse_simulations = false;
+    const ReconstructResult off = reconstruct(points, o);
+    ASSERT_EQ(on.result.vertices.size(), off.result.vertices.size()) << mode;
+    for (size_t i = 0; i < on.result.vertices.size(); ++i) {
+      EXPECT_EQ(on.result.vertices[i].x, off.result.vertices[i].x);
+      EXPECT_EQ(on.result.vertices[i].y, off.result.vertices[i].y);
+    }
+    EXPECT_EQ(on.result.edges.size(), off.result.edges.size()) << mode;
+    EXPECT_EQ(on.result.cost, off.result.cost) << mode;
+    EXPECT_EQ(on.stats.collapses, off.stats.collapses) << mode;
+    EXPECT_EQ(on.stats.simulations, off.stats.simulations) << mode;
+    EXPECT_GT(on.stats.collapses, 100u) << mode;
+  }
+}
+
 // Candidates ruled out by their lower bounds are ones that could not have been chosen: the run
 // is the same with the bounds off, with fewer full simulations.
 TEST(Reconstruct, PruningByBoundsKeepsTheResult) {

@@ -51,6 +51,7 @@ struct ReconstructOptions {
   uint64_t seed = 1;               //!< seed of every random choice
   unsigned threads = 0;            //!< threads simulating candidate collapses (same result for any count); 0: the cores, at most 8
   bool prune_by_bounds = true;     //!< to a vertex target: skip candidates a cheap lower bound rules out (same result; false to compare)
+  bool reuse_simulations = true;   //!< one thread: apply the chosen collapse from its simulation, not a new one (same result; false to compare)
   bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
   //! Called now and then with (collapses done, collapses expected); may be empty.

@@ -661,6 +661,7 @@ bool Engine::tolerable(const EdgePlan& plan) const {
 // Writes the evaluated region into the records (each region edge must have one by now).
 void Engine::commit_region(Workspace& w) {
   ++version_;
+  winner_ready_ = false;  // the plan changes: a kept simulation is stale
   for (RegionEdge& e : w.region) {
     if (e.kept) continue;
     EdgeRecord& rec = records_[e.record];
@@ -868,9 +869,25 @@ void Engine::simulate_candidates() {
       else c.ok = complete_collapse(ws_[t], pending_[which[i]], c.delta);
     };
     const int k = static_cast<int>(which.size());
-    if (parallel && k > 1) parallel_.run(k, one);
-    else for (int i = 0; i < k; ++i) one(i, 0);
+    if (parallel && k > 1) {
+      parallel_.run(k, one);
+      return;
+    }
+    // One thread, in full: the work area of the best so far (the first of the lowest delta, as
+    // the callers choose) is set aside for apply_collapse.
+    double best = kInf;
+    for (int i = 0; i < k; ++i) {
+      one(i, 0);
+      const Candidate& c = candidates_[which[i]];
+      if (mode != 0 || !opt_.reuse_simulations || !c.ok || !(c.delta < best)) continue;
+      best = c.delta;
+      std::swap(ws_[0], winner_ws_);
+      winner_ready_ = true;
+      winner_src_ = c.src;
+      winner_dst_ = c.dst;
+    }
   };
+  winner_ready_ = false;
   // Bounds first only to a vertex target, without tolerances: with them (measured on the
   // samples' pages) the candidates of lowest bound often break the tolerance once planned, and
   // the bounds cost more than the planning they save.
@@ -924,7 +941,14 @@ void Engine::remember_failure(int src, int ring_index) {
 bool Engine::apply_collapse(int src, int dst) {
   double delta;
   Workspace& w = ws_[0];
-  if (!simulate_collapse(w, src, dst, delta)) return false;
+  if (winner_ready_ && src == winner_src_ && dst == winner_dst_) {
+    // Simulated in the last round, with nothing committed since: its work area is the one.
+    std::swap(w, winner_ws_);
+    ++w.simulations;  // counted as before, when it was simulated again here
+  } else if (!simulate_collapse(w, src, dst, delta)) {
+    return false;
+  }
+  winner_ready_ = false;
   // Before the star goes: the vertices whose best collapse this may change (Fig. 3.4, right),
   // that is dst, the ring, and the vertices beyond the ring edges; and the old spokes' records.
   collect_affected(src);
@@ -1237,12 +1261,14 @@ ReconstructResult Engine::run() {
     }
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
-  for (const Workspace& w : ws_) {
+  auto count = [&](const Workspace& w) {
     stats_.simulations += w.simulations;
     stats_.blocked += w.blocked;
     stats_.tolerance_rejections += w.tolerance_rejections;
     stats_.pruned += w.pruned;
-  }
+  };
+  for (const Workspace& w : ws_) count(w);
+  count(winner_ws_);  // the work areas trade places with it
   stats_.seconds_simplify = seconds_since(t1);
   if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
 

@@ -165,6 +165,11 @@ private:
   size_t target_ = 0;
 
   std::vector<Workspace> ws_;     // one per thread; ws_[0] is the main thread's
+  // The work area of the best candidate of the last serial round, kept for apply_collapse (it
+  // then need not simulate that collapse again), while winner_ready_ and nothing was committed.
+  Workspace winner_ws_;
+  bool winner_ready_ = false;
+  int winner_src_ = -1, winner_dst_ = -1;
   ParallelFor parallel_;
   uint64_t version_ = 0;          // counts the changes of the plan (commits)
   std::vector<int> affected_;
