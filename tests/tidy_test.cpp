@@ -213,6 +213,31 @@ TEST(Tidy, SmallKinksAreStraightenedRealBendsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, KinksInsideAJunctionsInkAreStraightened) {
+  // A vertical stroke 8 wide through a junction of degree 4 jogs 2 px aside 4 px before it: more
+  // than a kink's 0.75 px, but inside the junction's blob of ink. The same jog 30 px away stays.
+  for (const double from : {4.0, 30.0}) {
+    Builder b;
+    const int j = b.vertex(0, 0);
+    b.edge(j, b.vertex(-60, 0), 8, 8);
+    b.edge(j, b.vertex(60, 0), 8, 8);
+    const int below = b.vertex(0, 60);
+    b.edge(j, below, 8, 8);
+    const int jog = b.vertex(2, -from), top = b.vertex(0, -from - 40);
+    b.edge(j, jog, 8, 8);
+    b.edge(jog, top, 8, 8);
+    const double mass = mass_of(b.r);
+    TidyOptions o;
+    o.curve_offset = 0;
+    const TidyStats st = tidy_structure(b.r, o);
+    EXPECT_EQ(st.straightened, from < 8 ? 1u : 0u) << from;
+    EXPECT_EQ(with_degree(b.r, 4).size(), 1u) << from;
+    EXPECT_EQ(with_degree(b.r, 2).size(), from < 8 ? 0u : 1u) << from;
+    EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+    EXPECT_FALSE(has_crossing_edges(b.r));
+  }
+}
+
 TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   // A stroke 6 wide: a vertex 1.5 px off the chord of neighbours 8 px apart is noise and goes;
   // the same offset between neighbours 40 px apart is a bend and stays.

@@ -813,8 +813,9 @@ size_t Graph::prune_spurs() {
 
 // Removes the vertices of degree 2 that sit within `deviation` of the chord of their two
 // neighbours (small kinks, most often beside junctions), or within `wiggle` stroke widths of it
-// where the neighbours are under two widths apart (noise on a short stretch), lightest kink
-// first; each neighbour of a removed vertex keeps its place this pass.
+// where the neighbours are under two widths apart (noise on a short stretch) or where the vertex
+// is within a stroke width of a junction, lightest kink first; each neighbour of a removed
+// vertex keeps its place this pass.
 size_t Graph::straighten(double deviation, double wiggle) {
   std::vector<std::pair<double, int>> kinks;
   for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
@@ -826,7 +827,15 @@ size_t Graph::straighten(double deviation, double wiggle) {
     // Within a short stretch (neighbours under two stroke widths apart) a kink up to `wiggle`
     // stroke widths deep is noise.
     const double w = std::max(width(inc_[v][0]), width(inc_[v][1]));
-    const double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, std::min(wiggle * w, o_.wiggle_max)) : deviation;
+    double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, std::min(wiggle * w, o_.wiggle_max)) : deviation;
+    // So is one within a stroke width of a junction (the stroke there as wide as the junction's
+    // widest edge): inside the junction's blob of ink the path's course is not seen.
+    for (int u : {a, b}) {
+      if (degree(u) < 3) continue;
+      double wj = w;
+      for (int f : inc_[u]) wj = std::max(wj, width(f));
+      if (dist(pos(v), pos(u)) <= wj) allowed = std::max(allowed, std::min(wiggle * wj, o_.wiggle_max));
+    }
     if (d <= allowed) kinks.push_back({d, v});
   }
   std::sort(kinks.begin(), kinks.end());
