@@ -235,6 +235,19 @@ private:
   // Is the chain `walk`, from an end to a junction, a spur to prune?
   bool is_spur(const Walk& walk) const;
 
+  // A new edge from a to b that carries no ink of its own (a join across a gap or a crossing).
+  void add_link(int a, int b, double width) {
+    ResultEdge l;
+    l.a = a;
+    l.b = b;
+    l.width = width;
+    const int n = static_cast<int>(r_.edges.size());
+    r_.edges.push_back(l);
+    inc_[a].push_back(n);
+    inc_[b].push_back(n);
+    register_edge(n);
+  }
+
   // A new vertex at p, with no mass and no edges yet; its index.
   int add_vertex(Vec2 p) {
     r_.vertices.push_back(p);
@@ -382,15 +395,7 @@ size_t Graph::snap_ends() {
     }
     // The end goes on to the stroke by a connecting edge, which carries no ink of its own; the
     // end's own edge keeps its place.
-    ResultEdge link;
-    link.a = v;
-    link.b = w;
-    link.width = edge(ev).width;
-    const int n = static_cast<int>(r_.edges.size());
-    r_.edges.push_back(link);
-    inc_[v].push_back(n);
-    inc_[w].push_back(n);
-    register_edge(n);
+    add_link(v, w, edge(ev).width);
     ++done;
   }
   return done;
@@ -461,17 +466,6 @@ size_t Graph::bridge_ends() {
   std::sort(bridges.begin(), bridges.end(), [](const Bridge& a, const Bridge& b) { return a.length < b.length; });
   std::vector<char> used(ends.size(), 0);
   size_t done = 0;
-  auto link = [&](int a, int b, double w) {
-    ResultEdge l;
-    l.a = a;
-    l.b = b;
-    l.width = w;
-    const int n = static_cast<int>(r_.edges.size());
-    r_.edges.push_back(l);
-    inc_[a].push_back(n);
-    inc_[b].push_back(n);
-    register_edge(n);
-  };
   for (const Bridge& b : bridges) {
     if (used[b.i] || used[b.j]) continue;
     const End& e1 = ends[b.i];
@@ -484,12 +478,12 @@ size_t Graph::bridge_ends() {
     const double w = 0.5 * (edge(f1).width + edge(f2).width);
     if (b.kind == Kind::link) {
       if (crosses(e1.p, e2.p, e1.v, e2.v, {})) continue;
-      link(e1.v, e2.v, w);
+      add_link(e1.v, e2.v, w);
     } else if (b.kind == Kind::corner) {
       if (crosses(e1.p, b.at, e1.v, -1, {}) || crosses(b.at, e2.p, -1, e2.v, {})) continue;
       const int c = add_vertex(b.at);
-      link(e1.v, c, w);
-      link(c, e2.v, w);
+      add_link(e1.v, c, w);
+      add_link(c, e2.v, w);
     } else {
       // e1.v moves to the middle and takes e2.v's edge.
       const int u1 = other(f1, e1.v), u2 = other(f2, e2.v);
@@ -551,15 +545,7 @@ size_t Graph::join_crossings() {
     const double w = std::max(stroke(p.a), stroke(p.b));
     if (within_reach(p.a, p.b, kCrossReach * w)) continue;
     if (!over_ink(pos(p.a), pos(p.b)) || crosses(pos(p.a), pos(p.b), p.a, p.b, {})) continue;
-    ResultEdge l;
-    l.a = p.a;
-    l.b = p.b;
-    l.width = w;
-    const int n = static_cast<int>(r_.edges.size());
-    r_.edges.push_back(l);
-    inc_[p.a].push_back(n);
-    inc_[p.b].push_back(n);
-    register_edge(n);
+    add_link(p.a, p.b, w);
     used[p.a] = used[p.b] = 1;
     ++done;
   }
