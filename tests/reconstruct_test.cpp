@@ -22,6 +22,17 @@ ReconstructOptions target(size_t n, uint64_t seed = 1) {
 
 double distance(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+// Two runs made the same reconstruction: the same vertices, bit for bit, edge count and cost.
+void expect_same_result(const Reconstruction& a, const Reconstruction& b) {
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (size_t i = 0; i < a.vertices.size(); ++i) {
+    EXPECT_EQ(a.vertices[i].x, b.vertices[i].x);
+    EXPECT_EQ(a.vertices[i].y, b.vertices[i].y);
+  }
+  EXPECT_EQ(a.edges.size(), b.edges.size());
+  EXPECT_EQ(a.cost, b.cost);
+}
+
 // Distance from each expected corner to the nearest vertex of the result.
 double worst_corner_error(const Reconstruction& r, const std::vector<Vec2>& corners) {
   double worst = 0;
@@ -150,13 +161,7 @@ TEST(Reconstruct, SameSeedSameResult) {
   auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 800);
   add_noise(points, 0.2, 5);
   const ReconstructResult a = reconstruct(points, target(12, 42)), b = reconstruct(points, target(12, 42));
-  ASSERT_EQ(a.result.vertices.size(), b.result.vertices.size());
-  for (size_t i = 0; i < a.result.vertices.size(); ++i) {
-    EXPECT_EQ(a.result.vertices[i].x, b.result.vertices[i].x);
-    EXPECT_EQ(a.result.vertices[i].y, b.result.vertices[i].y);
-  }
-  EXPECT_EQ(a.result.cost, b.result.cost);
-  EXPECT_EQ(a.result.edges.size(), b.result.edges.size());
+  expect_same_result(a.result, b.result);
   // Also with a tolerance on a larger input, to the bit and in the same order (edges, and the
   // triangulation's ghost edges), however the triangulations happen to lie in memory.
   auto more = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 6000);
@@ -310,14 +315,7 @@ TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
       runs.push_back(reconstruct(points, o));
     }
     for (size_t k = 1; k < runs.size(); ++k) {
-      const Reconstruction &a = runs[0].result, &b = runs[k].result;
-      ASSERT_EQ(a.vertices.size(), b.vertices.size());
-      for (size_t i = 0; i < a.vertices.size(); ++i) {
-        EXPECT_EQ(a.vertices[i].x, b.vertices[i].x);
-        EXPECT_EQ(a.vertices[i].y, b.vertices[i].y);
-      }
-      EXPECT_EQ(a.edges.size(), b.edges.size());
-      EXPECT_EQ(a.cost, b.cost);
+      expect_same_result(runs[0].result, runs[k].result);
       EXPECT_EQ(runs[0].stats.simulations, runs[k].stats.simulations);
     }
   }
@@ -339,13 +337,8 @@ TEST(Reconstruct, ApplyingTheSimulatedCollapseKeepsTheResult) {
     const ReconstructResult on = reconstruct(points, o);
     o.reuse_simulations = false;
     const ReconstructResult off = reconstruct(points, o);
-    ASSERT_EQ(on.result.vertices.size(), off.result.vertices.size()) << mode;
-    for (size_t i = 0; i < on.result.vertices.size(); ++i) {
-      EXPECT_EQ(on.result.vertices[i].x, off.result.vertices[i].x);
-      EXPECT_EQ(on.result.vertices[i].y, off.result.vertices[i].y);
-    }
-    EXPECT_EQ(on.result.edges.size(), off.result.edges.size()) << mode;
-    EXPECT_EQ(on.result.cost, off.result.cost) << mode;
+    SCOPED_TRACE(mode);
+    expect_same_result(on.result, off.result);
     EXPECT_EQ(on.stats.collapses, off.stats.collapses) << mode;
     EXPECT_EQ(on.stats.simulations, off.stats.simulations) << mode;
     EXPECT_GT(on.stats.collapses, 100u) << mode;
@@ -364,13 +357,8 @@ TEST(Reconstruct, PruningByBoundsKeepsTheResult) {
     const ReconstructResult on = reconstruct(points, o);
     o.prune_by_bounds = false;
     const ReconstructResult off = reconstruct(points, o);
-    ASSERT_EQ(on.result.vertices.size(), off.result.vertices.size());
-    for (size_t i = 0; i < on.result.vertices.size(); ++i) {
-      EXPECT_EQ(on.result.vertices[i].x, off.result.vertices[i].x);
-      EXPECT_EQ(on.result.vertices[i].y, off.result.vertices[i].y);
-    }
-    EXPECT_EQ(on.result.edges.size(), off.result.edges.size());
-    EXPECT_EQ(on.result.cost, off.result.cost);
+    SCOPED_TRACE(sample);
+    expect_same_result(on.result, off.result);
     EXPECT_EQ(on.stats.collapses, off.stats.collapses);
     EXPECT_GT(on.stats.pruned, 0u);
     EXPECT_EQ(off.stats.pruned, 0u);
