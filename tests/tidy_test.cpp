@@ -455,6 +455,40 @@ TEST(Tidy, DoubledStrokesBecomeOneLoopsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, StrayPathBesideAStrokeGoesParallelStrokesStay) {
+  // A separate path 2-2.5 px beside a stroke 4 wide (an overdraw found apart from it) goes, its
+  // ink to the stroke; a path 10 px away (a hatch line) and a stroke's continuation past a gap stay.
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(50, 0), h2 = b.vertex(100, 0);
+  b.edge(h0, h1, 4);
+  b.edge(h1, h2, 4);
+  const int s0 = b.vertex(30, 2), s1 = b.vertex(45, 2.2), s2 = b.vertex(60, 2.5);
+  b.edge(s0, s1, 2);
+  b.edge(s1, s2, 2);
+  const int p0 = b.vertex(30, 10), p1 = b.vertex(60, 10);  // beside, but a stroke width apart
+  b.edge(p0, p1, 2);
+  const int c0 = b.vertex(108, 0), c1 = b.vertex(130, 0);   // on past a gap of 8 px
+  b.edge(c0, c1, 4);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.snap = o.bridge = o.straighten = 0;  // only the step under test
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.strays, 1u);
+  bool stray = false, beside = false, past = false;
+  for (const ResultEdge& e : b.r.edges) {
+    const Vec2 p = b.r.vertices[e.a], q = b.r.vertices[e.b];
+    stray |= p.y == 2 || q.y == 2 || p.y == 2.5 || q.y == 2.5;
+    beside |= p.y == 10 && q.y == 10;
+    past |= p.x >= 108 && q.x >= 108;
+  }
+  EXPECT_FALSE(stray);
+  EXPECT_TRUE(beside);
+  EXPECT_TRUE(past);
+  EXPECT_EQ(b.r.edges.size(), 4u);
+  EXPECT_TRUE(b.r.isolated.empty());
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
 TEST(Tidy, SmallLoopsGoLoopsWithAHoleStay) {
   // On a line 8 wide, a speck ringed by a triangle of edges 7 px across hangs from one vertex
   // (it goes, its ink to the vertex); on another, a ring 30 px across hangs the same way (stays).
@@ -649,7 +683,7 @@ std::vector<WeightedPoint> ink_along(const std::vector<Vec2>& line, double step)
 // The curve step alone (the other steps off), on the ink `ink`; returns the edges split.
 size_t follow_curves(Reconstruction& r, const std::vector<WeightedPoint>& ink) {
   TidyOptions o;
-  o.snap = o.merge = o.spur = o.speck = o.straighten = 0;
+  o.snap = o.merge = o.spur = o.speck = o.straighten = o.undouble = 0;  // only the split at curves
   return tidy_structure(r, o, ink).curved;
 }
 

@@ -22,7 +22,7 @@ struct TidyOptions {
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 3.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
-  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes (0: off)
+  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
@@ -51,6 +51,7 @@ struct TidyStats {
   size_t hooks = 0;    //!< hooked end edges removed
   size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
   size_t undoubled = 0; //!< doubled chains removed
+  size_t strays = 0;   //!< separate paths removed that doubled a longer stroke
   size_t loops = 0;    //!< small loops (specks ringed by edges) removed
   size_t crossed = 0;  //!< pairs of paths joined where they pass over one another's ink
   size_t merged = 0;   //!< junction pairs made one

@@ -98,6 +98,7 @@ public:
   size_t join_crossings();
   size_t trim_hooks();
   size_t undouble();
+  size_t drop_strays();
   size_t merge_junctions();
   size_t drop_loops();
   size_t prune_spurs();
@@ -678,6 +679,73 @@ size_t Graph::undouble() {
   return done;
 }
 
+// Removes stray strokes: a separate path (no junction) that runs within `undouble` widths of
+// another, longer group of edges all along (a sketchy overdraw, or a faint edge of a stroke
+// found apart from it) and so doubles it. Its ink goes to the nearest vertex of that group.
+size_t Graph::drop_strays() {
+  const size_t nv = r_.vertices.size();
+  std::vector<int> comp(nv, -1);
+  std::vector<double> comp_length;
+  std::vector<std::vector<int>> comp_edges;
+  std::vector<char> branched;
+  for (size_t s = 0; s < nv; ++s) {
+    if (comp[s] >= 0 || inc_[s].empty()) continue;
+    const int c = static_cast<int>(comp_length.size());
+    comp_length.push_back(0);
+    comp_edges.emplace_back();
+    branched.push_back(0);
+    std::vector<int> stack{static_cast<int>(s)};
+    comp[s] = c;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      if (degree(v) >= 3) branched[c] = 1;
+      for (int e : inc_[v]) {
+        if (edge(e).a == v) comp_edges[c].push_back(e), comp_length[c] += length(e);
+        const int u = other(e, v);
+        if (comp[u] < 0) comp[u] = c, stack.push_back(u);
+      }
+    }
+  }
+  size_t done = 0;
+  for (size_t c = 0; c < comp_edges.size(); ++c) {
+    if (branched[c] || comp_edges[c].empty()) continue;
+    double w = 0;
+    for (int e : comp_edges[c]) w = std::max(w, width(e));
+    // Every point along the path (each unit) near an edge of one longer group.
+    int host = -1, host_vertex = -1;
+    bool doubled = true;
+    for (int e : comp_edges[c]) {
+      const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+      const int n = std::max(1, static_cast<int>(std::ceil(length(e))));
+      for (int k = 0; k <= n && doubled; ++k) {
+        const double t = static_cast<double>(k) / n;
+        const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+        const double reach = o_.undouble * std::max(w, max_width_);
+        bool near = false;
+        for (int f : edges_near(p, p, reach)) {
+          const int g = comp[edge(f).a];
+          if (g == static_cast<int>(c) || (host >= 0 && g != host) || comp_length[g] < 2 * comp_length[c]) continue;
+          const auto [q, u] = closest_on_segment(pos(edge(f).a), pos(edge(f).b), p);
+          if (dist(p, q) > 0.5 * o_.undouble * (w + width(f))) continue;
+          near = true;
+          if (host < 0) host = g, host_vertex = u < 0.5 ? edge(f).a : edge(f).b;
+          break;
+        }
+        doubled = near;
+      }
+      if (!doubled) break;
+    }
+    if (!doubled || host < 0) continue;
+    std::vector<int> verts;
+    for (int e : comp_edges[c]) verts.push_back(edge(e).a), verts.push_back(edge(e).b);
+    for (int e : comp_edges[c]) kill_edge(e, host_vertex);
+    for (int v : verts) r_.vertex_mass[host_vertex] += r_.vertex_mass[v], r_.vertex_mass[v] = 0;
+    ++done;
+  }
+  return done;
+}
+
 // Removes small loops: a chain from a junction back to itself that stays within `undouble`
 // widths of the strokes there (a speck touching a stroke, ringed by edges around it; a real loop
 // has a hole, so it reaches farther than the stroke is wide). Its ink goes to the junction.
@@ -1098,6 +1166,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (r.edges.empty()) return stats;
   Graph g(r, options, on_ink);
   if (options.hook > 0) stats.hooks = g.trim_hooks();
+  if (options.undouble > 0) stats.strays = g.drop_strays();
   if (options.snap > 0) stats.snapped = g.snap_ends();
   if (options.bridge > 0) stats.bridged = g.bridge_ends();
   if (options.cross > 0) stats.crossed = g.join_crossings();
