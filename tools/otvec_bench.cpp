@@ -5,6 +5,7 @@
 //   otvec-bench [--sizes 440,800,...] [--shapes star,skyline,cross,drawing] [--reps 3]
 //               [--target 200] [--sample 15] [--cgal-max-points 20000] [--cgal-max-seconds 120]
 //               [--exhaustive] [--page] [--json FILE]
+#include "cli_common.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
@@ -341,9 +342,9 @@ int main(int argc, char** argv) {
     ro.merge_min_points = 200000;
     otvec::RasterPoints rp = otvec::read_image_points(png, ro);
     otvec::ReconstructOptions o;
-    o.tolerance = 1;
-    o.tangential_tolerance = 3;
-    o.component_relevance = 200;
+    o.tolerance = otvec_cli::image_tolerance(rp.speck_fraction);
+    o.tangential_tolerance = 3 * o.tolerance;
+    o.component_relevance = otvec_cli::image_component_relevance(rp.speck_fraction);
     otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
     otvec::TidyOptions to;
     to.min_width = 1;

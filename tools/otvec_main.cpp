@@ -143,14 +143,6 @@ otvec::RasterOptions raster_options(const Settings& s) {
   o.max_pixels = s.max_pixels;
   return o;
 }
-
-// The default tolerance for an image, in pixels: 1 px, and 0.6 px on speckled pages (over 8% of
-// the ink in specks), where a tighter fit keeps specks from being drawn into the lines. Measured
-// on the samples: speck fractions 0.16 and 0.41 on the two speckled scans, at most 0.03 on the
-// others; at 0.6 px their F1 rises from 0.94 and 0.86 to 0.97 and 0.97, while the clean pages
-// keep 1 px, their best.
-double image_tolerance(double speck_fraction) { return speck_fraction > 0.08 ? 0.6 : 1.0; }
-
 // The progress bar on stderr: stage names, then collapses done / to do, rate and ETA.
 struct Progress {
   bool enabled = false;
@@ -256,9 +248,9 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     eo.max_width = s.max_width;
   }
   eo.relevance = s.relevance >= 0 ? s.relevance : 0;
-  // Specks chain into short, weak edges: drop groups of edges with no relevant edge (measured
-  // on the samples: 200 keeps every line of the clean pages and most of ho_antenna's specks go).
-  eo.component_relevance = s.component_relevance >= 0 ? s.component_relevance : (image ? 200 : 0);
+  // Specks chain into short, weak edges: drop groups of edges with no relevant edge.
+  eo.component_relevance = s.component_relevance >= 0 ? s.component_relevance
+                                                      : (image ? image_component_relevance(speck_fraction) : 0);
   if (show_bar) eo.progress = [&](size_t done, size_t todo) { progress.bar(done, todo); };
   progress.start = Clock::now();
   progress.stage(std::to_string(input.points.size()) + " points, reconstructing with " + s.engine);
@@ -358,7 +350,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
   j["pruned_by_bounds"] = res.stats.pruned;
-  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
+  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
@@ -412,7 +404,7 @@ int main(int argc, char** argv) {
   app.add_option("--init-points", s.init_points, "build the first triangulation from N random points, all keeping their mass (default: all points; with -n on a large input, 20 per vertex, at least 20,000)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
   app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "
-                                                                 "reaches relevance R (specks chained by short edges; default 200 for images, 0 for point sets)")->group(eng);
+                                                                 "reaches relevance R (specks chained by short edges; default for images 200 on speckled pages, else 50; 0 for point sets)")->group(eng);
   app.add_option("--seed", s.seed, "seed of every random choice")->capture_default_str()->group(eng);
   app.add_option("--engine", s.engine, "otvec, or cgal for CGAL's Optimal_transportation_reconstruction_2")
       ->check(CLI::IsMember({"otvec", "cgal"}))->capture_default_str()->group(eng);
