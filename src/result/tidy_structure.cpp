@@ -117,6 +117,33 @@ private:
   int degree(int v) const { return static_cast<int>(inc_[v].size()); }
   int other(int e, int v) const { return r_.edges[e].a == v ? r_.edges[e].b : r_.edges[e].a; }
   double width(int e) const { return std::max(r_.edges[e].width, o_.min_width); }
+  // The connected groups of live edges: each group's vertices and its edges (each once).
+  struct Group {
+    std::vector<int> verts, edges;
+  };
+  std::vector<Group> groups() const {
+    std::vector<Group> out;
+    std::vector<char> seen(r_.vertices.size(), 0);
+    std::vector<int> stack;
+    for (size_t s = 0; s < r_.vertices.size(); ++s) {
+      if (seen[s] || inc_[s].empty()) continue;
+      Group g;
+      stack.assign(1, static_cast<int>(s));
+      seen[s] = 1;
+      while (!stack.empty()) {
+        const int v = stack.back();
+        stack.pop_back();
+        g.verts.push_back(v);
+        for (int e : inc_[v]) {
+          if (edge(e).a == v) g.edges.push_back(e);  // each edge once, from its first vertex
+          const int u = other(e, v);
+          if (!seen[u]) { seen[u] = 1; stack.push_back(u); }
+        }
+      }
+      out.push_back(std::move(g));
+    }
+    return out;
+  }
   bool inked(int e) const { return r_.edges[e].mass > 0; }  // not a link added across a gap
   // The widest edge at either end of e (e included): the stroke's width there.
   double widest_at(int e) const {
@@ -683,39 +710,24 @@ size_t Graph::undouble() {
 // another, longer group of edges all along (a sketchy overdraw, or a faint edge of a stroke
 // found apart from it) and so doubles it. Its ink goes to the nearest vertex of that group.
 size_t Graph::drop_strays() {
-  const size_t nv = r_.vertices.size();
-  std::vector<int> comp(nv, -1);
-  std::vector<double> comp_length;
-  std::vector<std::vector<int>> comp_edges;
-  std::vector<char> branched;
-  for (size_t s = 0; s < nv; ++s) {
-    if (comp[s] >= 0 || inc_[s].empty()) continue;
-    const int c = static_cast<int>(comp_length.size());
-    comp_length.push_back(0);
-    comp_edges.emplace_back();
-    branched.push_back(0);
-    std::vector<int> stack{static_cast<int>(s)};
-    comp[s] = c;
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      if (degree(v) >= 3) branched[c] = 1;
-      for (int e : inc_[v]) {
-        if (edge(e).a == v) comp_edges[c].push_back(e), comp_length[c] += length(e);
-        const int u = other(e, v);
-        if (comp[u] < 0) comp[u] = c, stack.push_back(u);
-      }
-    }
+  const std::vector<Group> all = groups();
+  std::vector<int> comp(r_.vertices.size(), -1);
+  std::vector<double> comp_length(all.size(), 0);
+  std::vector<char> branched(all.size(), 0);
+  for (size_t c = 0; c < all.size(); ++c) {
+    for (int v : all[c].verts) comp[v] = static_cast<int>(c), branched[c] |= degree(v) >= 3;
+    for (int e : all[c].edges) comp_length[c] += length(e);
   }
   size_t done = 0;
-  for (size_t c = 0; c < comp_edges.size(); ++c) {
-    if (branched[c] || comp_edges[c].empty()) continue;
+  for (size_t c = 0; c < all.size(); ++c) {
+    const std::vector<int>& comp_edges = all[c].edges;
+    if (branched[c] || comp_edges.empty()) continue;
     double w = 0;
-    for (int e : comp_edges[c]) w = std::max(w, width(e));
+    for (int e : comp_edges) w = std::max(w, width(e));
     // Every point along the path (each unit) near an edge of one longer group.
     int host = -1, host_vertex = -1;
     bool doubled = true;
-    for (int e : comp_edges[c]) {
+    for (int e : comp_edges) {
       const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
       const int n = std::max(1, static_cast<int>(std::ceil(length(e))));
       for (int k = 0; k <= n && doubled; ++k) {
@@ -737,10 +749,8 @@ size_t Graph::drop_strays() {
       if (!doubled) break;
     }
     if (!doubled || host < 0) continue;
-    std::vector<int> verts;
-    for (int e : comp_edges[c]) verts.push_back(edge(e).a), verts.push_back(edge(e).b);
-    for (int e : comp_edges[c]) kill_edge(e, host_vertex);
-    for (int v : verts) r_.vertex_mass[host_vertex] += r_.vertex_mass[v], r_.vertex_mass[v] = 0;
+    for (int e : comp_edges) kill_edge(e, host_vertex);
+    for (int v : all[c].verts) r_.vertex_mass[host_vertex] += r_.vertex_mass[v], r_.vertex_mass[v] = 0;
     ++done;
   }
   return done;
@@ -1080,24 +1090,9 @@ size_t Graph::drop_specks() {
   const double w = median(wid);
   const double least = o_.speck * median(dens) * w;
   size_t done = 0;
-  std::vector<char> seen(r_.vertices.size(), 0);
-  std::vector<int> stack, verts, edges;
-  for (size_t s = 0; s < r_.vertices.size(); ++s) {
-    if (seen[s] || inc_[s].empty()) continue;
-    verts.clear();
-    edges.clear();
-    stack.assign(1, static_cast<int>(s));
-    seen[s] = 1;
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      verts.push_back(v);
-      for (int e : inc_[v]) {
-        if (edge(e).a == v) edges.push_back(e);  // each edge once, from its first vertex
-        const int u = other(e, v);
-        if (!seen[u]) { seen[u] = 1; stack.push_back(u); }
-      }
-    }
+  for (const Group& g : groups()) {
+    const std::vector<int>& verts = g.verts;
+    const std::vector<int>& edges = g.edges;
     double mass = 0, mx = 0, my = 0;
     for (int e : edges) {
       const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
