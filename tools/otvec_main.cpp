@@ -143,6 +143,7 @@ otvec::RasterOptions raster_options(const Settings& s) {
   o.max_pixels = s.max_pixels;
   return o;
 }
+
 // The progress bar on stderr: stage names, then collapses done / to do, rate and ETA.
 struct Progress {
   bool enabled = false;
