@@ -615,7 +615,8 @@ double Engine::region_bound(Workspace& w) {
 }
 
 // The second step of evaluate_region, after assign_region: each region edge's plan for its
-// samples (w's own region, or one a bounded simulation kept). Returns the squared cost of the region.
+// samples (w's own region, or one a bounded simulation kept). Returns the squared cost of the
+// region, or infinity (and within_tolerance false) once an edge breaks a tolerance.
 double Engine::plan_region(Workspace& w, std::vector<RegionEdge>& region, const std::vector<int>& assign,
                            const std::vector<int>& collected, bool& within_tolerance) {
   const int ns = static_cast<int>(collected.size());
@@ -624,19 +625,21 @@ double Engine::plan_region(Workspace& w, std::vector<RegionEdge>& region, const 
     RegionEdge& e = region[assign[k]];
     w.bucket[e.first + e.count++] = collected[k];
   }
+  // The first edge that breaks a tolerance decides: the others are not planned.
   double total = 0;
   within_tolerance = true;
   for (RegionEdge& e : region) {
     if (e.kept) {
       const EdgeRecord& rec = records_[e.record];
       total += rec.cost();
-      within_tolerance = within_tolerance && rec.tolerable;
-      continue;
+      within_tolerance = rec.tolerable;
+    } else {
+      e.plan = plan_edge(w, e.a, e.b, w.bucket.data() + e.first, e.count);
+      e.tolerable = tolerable(e.plan);
+      total += e.plan.cost();
+      within_tolerance = e.tolerable;
     }
-    e.plan = plan_edge(w, e.a, e.b, w.bucket.data() + e.first, e.count);
-    e.tolerable = tolerable(e.plan);
-    total += e.plan.cost();
-    within_tolerance = within_tolerance && e.tolerable;
+    if (!within_tolerance) return kInf;
   }
   return total;
 }
