@@ -559,6 +559,35 @@ TEST(Tidy, EndsShortOfAStrokeAcrossInkJoinAcrossPaperStay) {
   EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
 }
 
+TEST(Tidy, NearerJoinsComeFirst) {
+  // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
+  // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8
+  // px from the diagonal's end. Made first (the bar's end comes first in vertex order), the bar's
+  // long join would cross the vertical's and leave it dangling; nearer joins first, every end joins.
+  Builder b;
+  auto path = [&](std::vector<Vec2> pts, double width) {
+    int prev = b.vertex(pts[0].x, pts[0].y);
+    for (size_t k = 1; k < pts.size(); ++k) {
+      const int v = b.vertex(pts[k].x, pts[k].y);
+      b.edge(prev, v, width);
+      prev = v;
+    }
+  };
+  path({{63.5, 8.5}, {52.5, 8.5}, {7.1, 8.8}}, 7.5);           // the bar, its end first in order
+  path({{-17.0, 29.1}, {-7.1, 16.8}, {1.5, 12.6}}, 7.2);       // the diagonal from lower left
+  path({{1.8, 29.4}, {1.9, 17.4}}, 8.9);                       // the vertical below
+  path({{13.3, -50.5}, {11.0, -34.7}, {7.5, -10.5}, {5.3, 5.5}}, 7.5);  // the vertical above
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.bridge = o.cross = o.merge = o.undouble = o.spur = o.speck = o.straighten = o.fold = 0;  // the joins alone
+  const auto all_ink = [](double, double) { return true; };
+  tidy_structure(b.r, o, {}, all_ink);
+  for (const Vec2& p : with_degree(b.r, 1))
+    EXPECT_GT(std::hypot(p.x - 4, p.y - 10), 15) << "an end left in the blob at " << p.x << " " << p.y;
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}
+
 TEST(Tidy, EndTouchingAStrokeJoinsItWhateverItsDirection) {
   // An end 0.5 px from a line 8 wide, running along it at 40 degrees: not ahead, but touching.
   Builder b;

@@ -373,14 +373,15 @@ private:
 size_t Graph::snap_ends() {
   size_t done = 0;
   const size_t nv = r_.vertices.size();
-  for (size_t vi = 0; vi < nv; ++vi) {
-    const int v = static_cast<int>(vi);
-    if (degree(v) != 1) continue;
+  // Each dangling end's join, found (commit false: its length) or made (commit true).
+  auto snap = [&](int v, bool commit) -> double {
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    if (degree(v) != 1) return kNone;
     const int ev = inc_[v][0];
     const int u = other(ev, v);
     const Vec2 pv = pos(v), pu = pos(u);
     const double len = dist(pv, pu);
-    if (len <= 0) continue;
+    if (len <= 0) return kNone;
     const Vec2 dir{(pv.x - pu.x) / len, (pv.y - pu.y) / len};
     // Over ink, an end may reach farther (o_.snap_ink) than across paper (o_.snap).
     const double snap_far = on_ink_ ? std::max(o_.snap, o_.snap_ink) : o_.snap;
@@ -403,9 +404,9 @@ size_t Graph::snap_ends() {
       if (d > o_.snap * w && (d > o_.snap_ink_max || !over_ink(pv, p))) continue;
       best = e, best_d = d, best_t = t, best_p = p;
     }
-    if (best < 0) continue;
+    if (best < 0) return kNone;
     // A spur (a speck pulled onto the stroke, pruned later) does not reach across paper.
-    if (o_.spur > 0 && !over_ink(pv, best_p) && is_spur(walk_from(v))) continue;
+    if (o_.spur > 0 && !over_ink(pv, best_p) && is_spur(walk_from(v))) return kNone;
     const ResultEdge g = edge(best);
     // Near an end of the edge: join that vertex instead of splitting the edge.
     const double to_a = dist(best_p, pos(g.a)), to_b = dist(best_p, pos(g.b));
@@ -415,9 +416,11 @@ size_t Graph::snap_ends() {
       w = to_a <= to_b ? g.a : g.b;
       bool adjacent = false;
       for (int f : inc_[w]) adjacent |= other(f, w) == v || other(f, w) == u;
-      if (adjacent || crosses(pv, pos(w), v, w, {ev})) continue;
+      if (adjacent || crosses(pv, pos(w), v, w, {ev})) return kNone;
+      if (!commit) return best_d;
     } else {
-      if (crosses(pv, best_p, v, -1, {ev, best})) continue;
+      if (crosses(pv, best_p, v, -1, {ev, best})) return kNone;
+      if (!commit) return best_d;
       w = add_vertex(best_p);
       split(best, best_t, w);
     }
@@ -425,7 +428,17 @@ size_t Graph::snap_ends() {
     // end's own edge keeps its place.
     add_link(v, w, edge(ev).width);
     ++done;
+    return best_d;
+  };
+  // Shortest joins first: a far join made first must not block a nearer one by crossing it.
+  std::vector<std::pair<double, int>> order;
+  for (size_t v = 0; v < nv; ++v) {
+    if (degree(static_cast<int>(v)) != 1) continue;
+    // Those with no join now come last, in their order: one may appear (a link made before).
+    order.push_back({snap(static_cast<int>(v), false), static_cast<int>(v)});
   }
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, v] : order) snap(v, true);
   return done;
 }
 
