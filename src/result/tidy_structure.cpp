@@ -738,6 +738,7 @@ size_t Graph::drop_strays() {
     double w = 0;
     for (int e : comp_edges) w = std::max(w, width(e));
     // Every point along the path (each unit) near an edge of one longer group.
+    const double reach = o_.undouble * std::max(w, max_width_);
     int host = -1, host_vertex = -1;
     bool doubled = true;
     for (int e : comp_edges) {
@@ -746,7 +747,6 @@ size_t Graph::drop_strays() {
       for (int k = 0; k <= n && doubled; ++k) {
         const double t = static_cast<double>(k) / n;
         const Vec2 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-        const double reach = o_.undouble * std::max(w, max_width_);
         bool near = false;
         for (int f : edges_near(p, p, reach)) {
           const int g = comp[edge(f).a];
