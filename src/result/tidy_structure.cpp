@@ -737,8 +737,9 @@ size_t Graph::drop_strays() {
     if (branched[c] || comp_edges.empty()) continue;
     double w = 0;
     for (int e : comp_edges) w = std::max(w, width(e));
-    // Every point along the path (each unit) near an edge of one longer group.
-    const double reach = o_.undouble * std::max(w, max_width_);
+    // Every point along the path (each unit) near an edge of one longer group; `reach` is the
+    // farthest the test below can accept (max_width_ bounds every edge's width).
+    const double reach = 0.5 * o_.undouble * (w + max_width_);
     int host = -1, host_vertex = -1;
     bool doubled = true;
     for (int e : comp_edges) {
