@@ -46,6 +46,7 @@ add_library(otvec
   src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
   src/raster/huge_pages.cpp
+  src/raster/image_header.cpp
   src/export/polylines.cpp
   src/export/page.cpp
   src/export/safe_file.cpp

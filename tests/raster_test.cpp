@@ -152,6 +152,30 @@ TEST(Raster, SixteenBitAndAlphaMatchEightBit) {
   EXPECT_TRUE(same_points(p8.points, pa.points));
 }
 
+// A float image's missing values (NaN) read as page and its infinities as the nearest tone: the
+// points are those of the same image with those pixels set so.
+TEST(Raster, FloatImagesWithMissingValuesReadAsPage) {
+  TempDir dir;
+  cv::Mat img(40, 60, CV_32FC1, cv::Scalar(1.0f));
+  cv::line(img, {5, 10}, {55, 30}, cv::Scalar(0.0f), 3);
+  cv::Mat odd = img.clone(), plain = img.clone();
+  for (int y = 0; y < 40; y += 3)
+    for (int x = 0; x < 60; x += 4) {
+      const int k = (x + y) % 3;
+      odd.at<float>(y, x) = k == 0 ? NAN : k == 1 ? INFINITY : -INFINITY;
+      plain.at<float>(y, x) = k == 2 ? 0.0f : 1.0f;
+    }
+  for (const ThresholdKind t : {ThresholdKind::None, ThresholdKind::Otsu}) {
+    RasterOptions o;
+    o.threshold_kind = t;
+    o.stroke_widths = o.contract = t == ThresholdKind::Otsu;
+    const RasterPoints a = read_image_points(write_image(dir, "odd.tiff", odd), o);
+    const RasterPoints b = read_image_points(write_image(dir, "plain.tiff", plain), o);
+    EXPECT_GT(a.points.points.size(), 20u);
+    EXPECT_TRUE(same_points(a.points, b.points));
+  }
+}
+
 // Each bad input gives an error naming the file and the problem.
 TEST(Raster, BadInputsAreNamed) {
   TempDir dir;
@@ -188,6 +212,53 @@ TEST(Raster, RefusesDecompressionBombs) {
   RasterOptions o;
   o.max_pixels = 5000;
   EXPECT_NE(error_of(write_image(dir, "big.png", img), o).find("over the limit of 5000"), std::string::npos);
+  // Every format OpenCV writes here declares its size in a header that is read: 70 x 40 pixels
+  // are refused at a limit of 2799 (with the size read from the header in the message) and read at 2800.
+  cv::Mat small(40, 70, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::line(small, {2, 2}, {67, 37}, cv::Scalar(0, 0, 0), 3);
+  cv::Mat small_float;
+  small.convertTo(small_float, CV_32FC3, 1 / 255.0);
+  for (const std::string ext : {".png", ".jpg", ".bmp", ".tiff", ".webp", ".pgm", ".ppm", ".pbm", ".pam", ".ras",
+                                ".jp2", ".hdr", ".exr", ".pfm"}) {
+    SCOPED_TRACE(ext);
+    const bool is_float = ext == ".hdr" || ext == ".exr" || ext == ".pfm";
+    cv::Mat gray_small;
+    cv::cvtColor(small, gray_small, cv::COLOR_BGR2GRAY);
+    const cv::Mat& m = is_float ? small_float : ext == ".pgm" || ext == ".pbm" ? gray_small : small;
+    std::vector<uint8_t> bytes;
+    ASSERT_TRUE(cv::imencode(ext, m, bytes));
+    const std::string file = dir.path("small" + ext);
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    o.max_pixels = 2799;
+    EXPECT_NE(error_of(file, o).find("is 70 x 40 pixels, over the limit of 2799"), std::string::npos);
+    o.max_pixels = 2800;
+    EXPECT_EQ(error_of(file, o), "");
+  }
+  // A bomb's header alone (a 30000 x 30000 colour PNM and TIFF, a WebP of the largest size) is
+  // refused at the default limit or below, before anything is allocated.
+  const std::string pnm = "P6\n# a comment\n30000 30000\n255\n";
+  { std::ofstream(dir.path("bomb.ppm"), std::ios::binary) << pnm << "abc"; }
+  EXPECT_NE(error_of(dir.path("bomb.ppm")).find("30000 x 30000 pixels"), std::string::npos);
+  const uint8_t tif[] = {'I', 'I', 42, 0, 8, 0, 0, 0, 2, 0, 0, 1, 4, 0, 1, 0, 0, 0, 0x30, 0x75, 0, 0,
+                         1, 1, 4, 0, 1, 0, 0, 0, 0x30, 0x75, 0, 0, 0, 0, 0, 0};
+  { std::ofstream(dir.path("bomb.tiff"), std::ios::binary).write(reinterpret_cast<const char*>(tif), sizeof tif); }
+  EXPECT_NE(error_of(dir.path("bomb.tiff")).find("30000 x 30000 pixels"), std::string::npos);
+  std::vector<uint8_t> webp;
+  cv::imencode(".webp", small, webp);
+  ASSERT_GE(webp.size(), 32u);
+  o.max_pixels = 1 << 20;
+  const bool lossless = std::string(webp.begin() + 12, webp.begin() + 16) == "VP8L";
+  if (lossless) {
+    webp[21] = webp[22] = 0xFF;
+    webp[23] = 0xFF;
+    webp[24] = (webp[24] & 0xF0) | 0x0F;
+  } else {
+    webp[26] = webp[28] = 0xFF;
+    webp[27] = webp[29] = 0x3F;
+  }
+  { std::ofstream(dir.path("bomb.webp"), std::ios::binary).write(reinterpret_cast<const char*>(webp.data()), webp.size()); }
+  EXPECT_NE(error_of(dir.path("bomb.webp"), o).find(lossless ? "16384 x 16384 pixels" : "16383 x 16383 pixels"),
+            std::string::npos);
 }
 
 // Crop and scale: coordinates in the crop's frame, in original pixel units.

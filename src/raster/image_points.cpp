@@ -2,6 +2,7 @@
 #include "otvec/errors.h"
 #include "otvec/raster.h"
 #include "huge_pages.h"
+#include "image_header.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -28,38 +29,6 @@ constexpr float kBranchRatio = 0.6f;
 
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw InvalidInput("cannot read '" + name + "': " + what);
-}
-
-// Reads the width and height of a PNG, JPEG, BMP, GIF or WebP header without decoding, so that a
-// decompression bomb can be refused before OpenCV allocates it. Returns false when unknown.
-bool header_size(const std::vector<uint8_t>& b, uint64_t& w, uint64_t& h) {
-  auto be32 = [&](size_t i) { return (uint64_t(b[i]) << 24) | (uint64_t(b[i + 1]) << 16) | (uint64_t(b[i + 2]) << 8) | b[i + 3]; };
-  auto le32 = [&](size_t i) { return uint64_t(b[i]) | (uint64_t(b[i + 1]) << 8) | (uint64_t(b[i + 2]) << 16) | (uint64_t(b[i + 3]) << 24); };
-  if (b.size() >= 24 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') {
-    w = be32(16);
-    h = be32(20);
-    return true;
-  }
-  if (b.size() >= 26 && b[0] == 'B' && b[1] == 'M') {
-    w = le32(18);
-    const uint32_t hh = static_cast<uint32_t>(le32(22));
-    h = static_cast<uint64_t>(std::abs(static_cast<int64_t>(static_cast<int32_t>(hh))));
-    return true;
-  }
-  if (b.size() >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
-    for (size_t i = 2; i + 9 < b.size();) {
-      if (b[i] != 0xFF) { ++i; continue; }
-      const uint8_t marker = b[i + 1];
-      if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
-        h = (uint64_t(b[i + 5]) << 8) | b[i + 6];
-        w = (uint64_t(b[i + 7]) << 8) | b[i + 8];
-        return true;
-      }
-      if (marker == 0xD8 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { i += 2; continue; }
-      i += 2 + ((size_t(b[i + 2]) << 8) | b[i + 3]);
-    }
-  }
-  return false;
 }
 
 // A pixel's value in [0, 1] whatever the depth.
@@ -95,6 +64,7 @@ struct Pixels {
         lum = 0.114 * unit(p[0]) + 0.587 * unit(p[1]) + 0.299 * unit(p[2]);  // BGR
         if (c == 4) alpha = unit(p[3]);
       }
+      if (std::isnan(lum) || std::isnan(alpha)) lum = alpha = 0;  // a float image's missing value: page
       lum = std::clamp(lum, 0.0, 1.0);
       alpha = std::clamp(alpha, 0.0, 1.0);
       // Transparent pixels are page: composite over the page tone (white, or black for light ink).
@@ -104,7 +74,7 @@ struct Pixels {
   }
 };
 
-int bin_of(double v) { return std::min(kBins - 1, static_cast<int>(v * kBins)); }
+int bin_of(double v) { return v > 0 ? std::min(kBins - 1, static_cast<int>(std::min(v, 1.0) * kBins)) : 0; }
 
 // Otsu's threshold of a histogram over [0, 1].
 double otsu(const std::array<double, kBins>& hist) {
@@ -354,7 +324,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
   if (bytes.empty()) bad(name, "the file is empty");
   uint64_t hw = 0, hh = 0;
-  if (header_size(bytes, hw, hh) && hw * hh > opt.max_pixels)
+  if (image_header_size(bytes, hw, hh) && hw > 0 && hh > opt.max_pixels / hw)
     bad(name, "the image is " + std::to_string(hw) + " x " + std::to_string(hh) + " pixels, over the limit of " +
                   std::to_string(opt.max_pixels) + " (raise it with --max-pixels)");
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
