@@ -862,7 +862,13 @@ void Engine::simulate_candidates() {
   const int n = static_cast<int>(todo_.size());
   // About four edges' points are reassigned per simulation.
   const double star_points = 4.0 * static_cast<double>(distinct_) / static_cast<double>(std::max<size_t>(1, dense_.size()));
-  const bool parallel = parallel_.threads() > 1 && distinct_ >= kParallelMinPoints && star_points >= kParallelStarPoints;
+  const bool by_target = !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0);
+  // Multiple-choice rounds by tolerance stay on one thread: most of their simulations stop at the
+  // first edge that breaks the tolerance, the wake-ups cost more than that work, and one thread
+  // keeps the winner's simulation for apply_collapse (the benchmark's page: that phase 2.9 s ->
+  // 2.2 s, the median of four interleaved runs, same SVG).
+  const bool parallel = parallel_.threads() > 1 && distinct_ >= kParallelMinPoints &&
+                        star_points >= kParallelStarPoints && (exhaustive_ || by_target);
   // mode 0: simulations in full; 1: bounded ones; 2: their completions.
   auto each = [&](const std::vector<int>& which, int mode) {
     auto one = [&](int i, int t) {
@@ -894,7 +900,6 @@ void Engine::simulate_candidates() {
   // Bounds first only to a vertex target, without tolerances: with them (measured on the
   // samples' pages) the candidates of lowest bound often break the tolerance once planned, and
   // the bounds cost more than the planning they save.
-  const bool by_target = !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0);
   if (!opt_.prune_by_bounds || opt_.width_model != WidthModel::None || n < 3 || !by_target) {
     each(todo_, 0);
   } else {
