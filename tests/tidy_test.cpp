@@ -644,17 +644,18 @@ TEST(Tidy, PathsKissingOverInkBecomeOneXJunctionAcrossPaperStay) {
 }
 
 TEST(Tidy, SpursDoNotReachAcrossPaper) {
-  // A speck pulled onto a line as a faint branch 8 long, ending 8 px across paper from a second
-  // line: pruned, not snapped into a rung between the two lines. A strong branch does snap.
+  // A speck pulled onto a line as a faint branch 8 long, ending 5 px from a second line (2 px of
+  // paper to its ink): pruned, not snapped into a rung between the two lines. A strong branch
+  // does snap.
   auto make = [](Builder& b, double density) {
     const int h0 = b.vertex(0, 0), s0 = b.vertex(50, 0), h1 = b.vertex(100, 0);
     b.edge(h0, s0, 6, 6);
     b.edge(s0, h1, 6, 6);
-    const int g0 = b.vertex(0, 16), g1 = b.vertex(100, 16);
+    const int g0 = b.vertex(0, 13), g1 = b.vertex(100, 13);
     b.edge(g0, g1, 6, 6);
     b.edge(s0, b.vertex(50, 8), 6, density);
   };
-  auto on_lines = [](double, double y) { return std::abs(y) <= 3 || std::abs(y - 16) <= 3; };
+  auto on_lines = [](double, double y) { return std::abs(y) <= 3 || std::abs(y - 13) <= 3; };
   for (const double density : {1.0, 6.0}) {
     Builder b;
     make(b, density);

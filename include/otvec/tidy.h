@@ -16,7 +16,7 @@ namespace otvec {
 
 //! Scales of the clean-up, in stroke widths (an edge's `width`, or `min_width` where it has none).
 struct TidyOptions {
-  double snap = 1.5;       //!< a dangling end joins an edge this far ahead of it (0: off)
+  double snap = 1.0;       //!< a dangling end joins an edge this far ahead of it (0: off)
   double snap_ink = 3.0;   //!< ... or this far, given where the ink lies, when the join runs over ink all the way (a stroke stopping short inside a junction's blob)
   double snap_ink_max = 20; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
