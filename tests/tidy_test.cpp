@@ -307,13 +307,13 @@ TEST(Tidy, SpecksBecomeIsolatedVertices) {
 }
 
 TEST(Tidy, FacingEndsAcrossAGapAreBridged) {
-  // A stroke 5 px wide broken by a 10 px gap (faint ink), and beside it two pieces whose ends
-  // are as close but offset sideways and parallel: only the first pair is one stroke.
+  // A stroke 5 px wide broken by an 8 px gap (faint ink), and beside it two pieces whose ends
+  // are as close but offset sideways (7 px) and parallel: only the first pair is one stroke.
   Builder b;
-  const int a0 = b.vertex(0, 0), a1 = b.vertex(40, 0), c0 = b.vertex(50, 0.5), c1 = b.vertex(90, 0.5);
+  const int a0 = b.vertex(0, 0), a1 = b.vertex(40, 0), c0 = b.vertex(48, 0.5), c1 = b.vertex(88, 0.5);
   b.edge(a0, a1, 5, 5);
   b.edge(c0, c1, 5, 5);
-  const int p0 = b.vertex(0, 60), p1 = b.vertex(40, 60), q0 = b.vertex(45, 72), q1 = b.vertex(85, 72);
+  const int p0 = b.vertex(0, 60), p1 = b.vertex(40, 60), q0 = b.vertex(44, 67), q1 = b.vertex(84, 67);
   b.edge(p0, p1, 5, 5);
   b.edge(q0, q1, 5, 5);
   const double mass = mass_of(b.r);
@@ -322,7 +322,7 @@ TEST(Tidy, FacingEndsAcrossAGapAreBridged) {
   const TidyStats st = tidy_structure(b.r, o);
   EXPECT_EQ(st.bridged, 1u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 6u);  // the bridged stroke's two ends, the other pair's four
-  EXPECT_EQ(with_degree(b.r, 2).size(), 2u);  // (40, 0) and (50, 0.5), joined
+  EXPECT_EQ(with_degree(b.r, 2).size(), 2u);  // (40, 0) and (48, 0.5), joined
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
 }
