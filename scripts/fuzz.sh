@@ -13,6 +13,7 @@ for target in point_set image engine; do
   work="build-fuzz/corpus-$target"
   art="build-fuzz/artifacts-$target/"
   log="build-fuzz/fuzz-$target.log"
+  rm -rf "$art"
   mkdir -p "$work" "$art"
   echo "fuzzing $target for ${seconds}s"
   rc=0
@@ -26,7 +27,12 @@ for target in point_set image engine; do
     continue
   fi
   echo "fuzz_$target failed (exit $rc); its report:"
-  grep -a -n -A 40 -E "^==[0-9]+==|ERROR: libFuzzer|runtime error|Test unit written" "$log" | head -n 120 || tail -n 60 "$log"
+  report='^==[0-9]+==|ERROR: libFuzzer|runtime error|Test unit written'
+  if grep -a -q -E "$report" "$log"; then
+    grep -a -n -A 40 -E "$report" "$log" | head -n 120 || true
+  else
+    tail -n 60 "$log"
+  fi
   for f in "$art"*; do
     [ -f "$f" ] || continue
     echo "failing input $f ($(stat -c %s "$f") bytes), base64:"
