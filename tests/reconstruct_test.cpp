@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 using namespace otvec;
 using namespace otvec::test;
@@ -228,6 +229,52 @@ TEST(Reconstruct, RelevanceFiltersOutlierEdges) {
   double kept = 0;
   for (const ResultEdge& e : some.result.edges) kept += e.mass;
   EXPECT_GT(kept, 0.7 * 800);
+}
+
+// Component relevance: groups of specks far from a long line go, the line stays; the short
+// strokes of a small drawing (an icon) stay too, though none of their edges reaches the
+// relevance asked (relevance grows with a stroke's length over its width, not with its ink).
+TEST(Reconstruct, WeakGroupsGoUnlessTheyHoldTheInk) {
+  ReconstructOptions o;
+  o.tolerance = 1;
+  o.component_relevance = 200;
+  auto kept_near = [](const Reconstruction& r, Vec2 a, Vec2 b) {
+    double m = 0;
+    for (const ResultEdge& e : r.edges) {
+      const Vec2 p = r.vertices[e.a], q = r.vertices[e.b];
+      const Vec2 mid{(p.x + q.x) / 2, (p.y + q.y) / 2};
+      const double ex = b.x - a.x, ey = b.y - a.y, t = std::clamp(((mid.x - a.x) * ex + (mid.y - a.y) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+      if (std::hypot(mid.x - a.x - t * ex, mid.y - a.y - t * ey) < 2) m += e.mass;
+    }
+    return m;
+  };
+  // A 200-long line and 30 specks of 4 points each, at least 20 units away from it and from
+  // each other (a 10 x 3 grid of pitch 20, each speck moved by up to 4).
+  std::vector<WeightedPoint> page = sample_polyline({{0, 0}, {200, 0}}, false, 800);
+  add_noise(page, 0.5, 3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-4, 4);
+  for (int k = 0; k < 30; ++k) {
+    const double cx = 10 + 20 * (k % 10) + jitter(rng), cy = 24 + 20 * (k / 10) + jitter(rng);
+    for (int i = 0; i < 4; ++i) page.push_back({cx + 0.3 * (i % 2), cy + 0.3 * (i / 2), 1, 0});
+  }
+  const ReconstructResult rp = reconstruct(page, o);
+  EXPECT_GT(kept_near(rp.result, {0, 0}, {200, 0}), 0.9 * 800);
+  double specks = 0;
+  for (const ResultEdge& e : rp.result.edges)
+    if (rp.result.vertices[e.a].y > 10) specks += e.mass;
+  EXPECT_EQ(specks, 0);
+  // Four short strokes, 8 long and about 2 wide, far apart.
+  const std::vector<std::pair<Vec2, Vec2>> strokes = {{{0, 0}, {8, 0}}, {{30, 0}, {36, 6}}, {{0, 30}, {0, 38}}, {{30, 30}, {37, 34}}};
+  std::vector<WeightedPoint> icon;
+  for (const auto& [a, b] : strokes) {
+    auto s = sample_polyline({a, b}, false, 40);
+    add_noise(s, 0.5, 7);
+    icon.insert(icon.end(), s.begin(), s.end());
+  }
+  const ReconstructResult ri = reconstruct(icon, o);
+  for (const auto& [a, b] : strokes) EXPECT_GT(kept_near(ri.result, a, b), 0.5 * 40) << a.x << " " << a.y;
+  EXPECT_NEAR(result_mass(ri.result), 160, 1e-9 * 160);
 }
 
 // Building T0 from a subset keeps every point's mass.

@@ -51,6 +51,8 @@ constexpr double kMaxCoordinate = 1e150;  // squared distances of such coordinat
 // Multiple choice gives way to the exhaustive queue when fewer than this share of its recent
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
+// A connected group of edges with at least this share of all edges' mass is never a speck.
+constexpr double kComponentShare = 0.02;
 constexpr double kRateWindow = 0.02;
 // Simulations run on several threads once a star holds about this many points, on inputs of at
 // least kParallelMinPoints (below, a thread's wake-up costs more than the work it takes over).
@@ -1365,7 +1367,9 @@ Reconstruction Engine::extract(size_t target) {
 }
 
 // Outliers chained by short edges (specks): a connected component of kept edges none of whose
-// edges reaches the relevance threshold carries no line; its edges move to the filtered ones.
+// edges reaches the relevance threshold carries no line; its edges move to the filtered ones,
+// unless it holds kComponentShare of the edges' mass (a short stroke of a small drawing, an icon:
+// relevance grows with a stroke's length over its width, whatever its share of the ink).
 void Engine::drop_weak_components(Reconstruction& res, std::vector<int>& degree) const {
   const int nv = static_cast<int>(res.vertices.size());
   std::vector<int> parent(nv);
@@ -1375,11 +1379,16 @@ void Engine::drop_weak_components(Reconstruction& res, std::vector<int>& degree)
     return v;
   };
   for (const ResultEdge& e : res.edges) parent[find(e.a)] = find(e.b);
-  std::vector<double> best(nv, 0);
-  for (const ResultEdge& e : res.edges) best[find(e.a)] = std::max(best[find(e.a)], e.relevance);
+  std::vector<double> best(nv, 0), mass(nv, 0);
+  double total = 0;
+  for (const ResultEdge& e : res.edges) {
+    best[find(e.a)] = std::max(best[find(e.a)], e.relevance);
+    mass[find(e.a)] += e.mass;
+    total += e.mass;
+  }
   std::vector<ResultEdge> kept;
   for (const ResultEdge& e : res.edges) {
-    if (best[find(e.a)] >= opt_.component_relevance) {
+    if (best[find(e.a)] >= opt_.component_relevance || mass[find(e.a)] >= kComponentShare * total) {
       kept.push_back(e);
     } else {
       res.filtered_edges.push_back(e);
