@@ -51,9 +51,9 @@ constexpr double kMaxCoordinate = 1e150;  // squared distances of such coordinat
 // Multiple choice gives way to the exhaustive queue when fewer than this share of its recent
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
+constexpr double kRateWindow = 0.02;
 // A connected group of edges with at least this share of all edges' mass is never a speck.
 constexpr double kComponentShare = 0.02;
-constexpr double kRateWindow = 0.02;
 // Simulations run on several threads once a star holds about this many points, on inputs of at
 // least kParallelMinPoints (below, a thread's wake-up costs more than the work it takes over).
 constexpr double kParallelStarPoints = 32;
