@@ -16,6 +16,7 @@ uint64_t be16(const Bytes& b, size_t i) { return (uint64_t(b[i]) << 8) | b[i + 1
 uint64_t le16(const Bytes& b, size_t i) { return uint64_t(b[i]) | (uint64_t(b[i + 1]) << 8); }
 uint64_t be32(const Bytes& b, size_t i) { return (be16(b, i) << 16) | be16(b, i + 2); }
 uint64_t le32(const Bytes& b, size_t i) { return le16(b, i) | (le16(b, i + 2) << 16); }
+int64_t sle32(const Bytes& b, size_t i) { return static_cast<int32_t>(static_cast<uint32_t>(le32(b, i))); }
 bool starts(const Bytes& b, const char* magic, size_t at = 0) {
   const size_t n = std::strlen(magic);
   return b.size() >= at + n && std::memcmp(b.data() + at, magic, n) == 0;
@@ -31,7 +32,7 @@ bool png(const Bytes& b, uint64_t& w, uint64_t& h) {
 bool bmp(const Bytes& b, uint64_t& w, uint64_t& h) {
   if (b.size() < 26 || !starts(b, "BM")) return false;
   w = le32(b, 18);
-  h = static_cast<uint64_t>(std::abs(static_cast<int64_t>(static_cast<int32_t>(static_cast<uint32_t>(le32(b, 22))))));
+  h = static_cast<uint64_t>(std::abs(sle32(b, 22)));
   return true;
 }
 
@@ -185,9 +186,8 @@ bool exr(const Bytes& b, uint64_t& w, uint64_t& h) {
     const size_t value = type_end + 5;
     if (size > b.size() - value) return false;
     if (name == "dataWindow" && size == 16) {
-      auto s32 = [&](size_t k) { return static_cast<int64_t>(static_cast<int32_t>(static_cast<uint32_t>(le32(b, k)))); };
-      w = static_cast<uint64_t>(std::abs(s32(value + 8) - s32(value) + 1));
-      h = static_cast<uint64_t>(std::abs(s32(value + 12) - s32(value + 4) + 1));
+      w = static_cast<uint64_t>(std::abs(sle32(b, value + 8) - sle32(b, value) + 1));
+      h = static_cast<uint64_t>(std::abs(sle32(b, value + 12) - sle32(b, value + 4) + 1));
       return true;
     }
     i = value + size;
