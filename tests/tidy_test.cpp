@@ -559,6 +559,41 @@ TEST(Tidy, EndsShortOfAStrokeAcrossInkJoinAcrossPaperStay) {
   EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
 }
 
+TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
+  // Two strokes 8 wide converge onto a line; the wedge of ink between them is a blob the engine
+  // left as isolated vertices, so both ends stop 22-25 px (about 3 widths) short of the line, over
+  // ink all the way (as on ho_antenna at x 85, y 822).
+  Builder b;
+  const int h0 = b.vertex(0, 0), h1 = b.vertex(200, 0);
+  b.edge(h0, h1, 8, 8);
+  const int u0 = b.vertex(70, 80), u1 = b.vertex(95, 25);
+  b.edge(u0, u1, 8, 8);
+  const int p0 = b.vertex(130, 80), p1 = b.vertex(104, 22);
+  b.edge(p0, p1, 8, 8);
+  auto on_ink = [](double x, double y) { return y >= -4 && y <= 80 && x >= 60 && x <= 140; };
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  EXPECT_EQ(st.snapped, 2u);
+  EXPECT_EQ(with_degree(b.r, 1).size(), 4u);  // the line's ends and the strokes' far ends
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // Across paper, or given less reach over ink, they stay where they are.
+  Builder c;
+  const int c0 = c.vertex(0, 0), c1 = c.vertex(200, 0);
+  c.edge(c0, c1, 8, 8);
+  const int c2 = c.vertex(70, 80), c3 = c.vertex(95, 25);
+  c.edge(c2, c3, 8, 8);
+  EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
+  TidyOptions near;
+  near.snap_ink_max = 20;
+  Builder d;
+  const int d0 = d.vertex(0, 0), d1 = d.vertex(200, 0);
+  d.edge(d0, d1, 8, 8);
+  const int d2 = d.vertex(70, 80), d3 = d.vertex(95, 25);
+  d.edge(d2, d3, 8, 8);
+  EXPECT_EQ(tidy_structure(d.r, near, {}, on_ink).snapped, 0u);
+}
+
 TEST(Tidy, NearerJoinsComeFirst) {
   // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
   // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8

@@ -18,7 +18,7 @@ namespace otvec {
 struct TidyOptions {
   double snap = 1.0;       //!< a dangling end joins an edge this far ahead of it (0: off)
   double snap_ink = 4.0;   //!< ... or this far, given where the ink lies, when the join runs over ink all the way (a stroke stopping short inside a junction's blob)
-  double snap_ink_max = 20; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
+  double snap_ink_max = 30; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
