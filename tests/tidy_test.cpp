@@ -594,6 +594,51 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   EXPECT_EQ(tidy_structure(d.r, near, {}, on_ink).snapped, 0u);
 }
 
+TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
+  // Two strokes 8 wide meet at 40 degrees at (100, 100) and go on down as one; the wedge between
+  // them is ink, so the engine's fork sits 20 px up the stem, its arms bending into it.
+  const double s = std::sin(20 * M_PI / 180), c = std::cos(20 * M_PI / 180);
+  auto make = [&](Builder& b, double half_angle_sine, double half_angle_cosine) {
+    const int j = b.vertex(100, 80), end = b.vertex(100, 150);
+    b.edge(j, end, 8, 8);
+    for (double side : {-1.0, 1.0}) {
+      const int bend = b.vertex(100 + side * 30 * half_angle_sine, 100 - 30 * half_angle_cosine);
+      const int far = b.vertex(100 + side * 90 * half_angle_sine, 100 - 90 * half_angle_cosine);
+      b.edge(j, bend, 8, 8);
+      b.edge(bend, far, 8, 8);
+    }
+  };
+  // Ink: 4 px around the true courses, and the wedge between the arms above the meeting point.
+  auto ink_of = [](double hs, double hc) {
+    return [hs, hc](double x, double y) {
+      const double t = hs / hc;
+      if (y >= 100 - 90 * hc && y <= 100 && std::abs(x - 100) <= (100 - y) * t + 4.5) return true;
+      return std::abs(x - 100) <= 4 && y >= 100 && y <= 150;
+    };
+  };
+  Builder b;
+  make(b, s, c);
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {}, {}, ink_of(s, c));
+  EXPECT_EQ(st.forks, 1u);
+  const auto y = with_degree(b.r, 3);
+  ASSERT_EQ(y.size(), 1u);
+  EXPECT_NEAR(y[0].x, 100, 1e-6);
+  EXPECT_NEAR(y[0].y, 100, 4);  // where the courses meet, not 20 px short of it
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // Not knowing the ink, or with the arms 90 degrees apart (a fork that is seen), it stays.
+  Builder n;
+  make(n, s, c);
+  EXPECT_EQ(tidy_structure(n.r, {}).forks, 0u);
+  const double r = std::sqrt(0.5);
+  Builder w;
+  make(w, r, r);
+  EXPECT_EQ(tidy_structure(w.r, {}, {}, ink_of(r, r)).forks, 0u);
+  ASSERT_EQ(with_degree(w.r, 3).size(), 1u);
+  EXPECT_NEAR(with_degree(w.r, 3)[0].y, 80, 1e-9);
+}
+
 TEST(Tidy, NearerJoinsComeFirst) {
   // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
   // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8

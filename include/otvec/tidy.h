@@ -4,8 +4,8 @@
 //! go, dangling ends that stop short of a stroke join it (T- and X-junctions), ends across a gap
 //! in the ink join each other, paths that pass over each other's ink join there, junctions
 //! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
-//! stroke width go, specks of ink become isolated vertices, and (given the ink) edges that cut
-//! across a curve are split at it. Plain data in and out.
+//! stroke width go, specks of ink become isolated vertices, and (given the ink) acute forks
+//! close where their arms meet and edges that cut across a curve are split at it. Plain data in and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
@@ -24,6 +24,7 @@ struct TidyOptions {
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
   double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
+  bool fork = true;        //!< given the ink: an acute fork's junction moves to where its arms' courses meet (false: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
@@ -56,6 +57,7 @@ struct TidyStats {
   size_t crossed = 0;  //!< pairs of paths joined where they pass over one another's ink
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed
+  size_t forks = 0;    //!< acute forks' junctions moved to where their arms meet
   size_t straightened = 0; //!< kinks removed
   size_t unfolded = 0;     //!< switchbacks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices

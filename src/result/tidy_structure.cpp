@@ -1,7 +1,8 @@
 // Structure clean-up of a reconstruction's graph: trim hooks at ends, snap dangling ends onto
 // the stroke they stop short of, bridge gaps between ends, join paths that pass over each
 // other's ink without meeting, merge junctions closer than a stroke width, keep one of two
-// doubled chains, prune spurs shorter than a stroke width. Every change
+// doubled chains, prune spurs shorter than a stroke width, close acute forks where their arms
+// meet. Every change
 // is checked against the edges around it (exact predicates) so that the output stays an
 // embedding.
 #include "otvec/tidy.h"
@@ -31,6 +32,10 @@ constexpr double kFaint = 0.5;     // a branch with under this share of its stro
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
 constexpr double kCrossReach = 4;  // two vertices this many stroke widths apart along the edges are on one path
+constexpr double kForkCos = 0.5;    // two arms' courses within 60 degrees of each other make an acute fork
+constexpr double kForkReach = 4;    // ... whose junction moves at most this many stroke widths down its stem
+constexpr double kForkNear = 1.5;   // an arm's course runs through its points this many stroke widths along it
+constexpr double kForkFar = 5;      // ... and this many
 constexpr double kSparse = 0.2;     // ink covering under this share of a chain's stroke (length x width): specks
 
 // Do two segments that share an end point meet along a stretch, not only at a point?
@@ -100,6 +105,7 @@ public:
   size_t undouble();
   size_t drop_strays();
   size_t merge_junctions();
+  size_t close_forks();
   size_t drop_loops();
   size_t prune_spurs();
   size_t drop_specks();
@@ -848,6 +854,133 @@ size_t Graph::merge_junctions() {
   return done;
 }
 
+// Closes acute forks where they meet: where two arms of a junction of degree 3 meet at under 60
+// degrees, the ink between them is a blob whose centreline forks late, so the junction sits up
+// to a few stroke widths short of where the arms' straight courses meet, on the third branch
+// (the stem). The junction moves down its stem to that meeting point when the point is on the
+// stem (within half its width), the arms' new last edges run over ink all the way and nothing
+// would cross. Needs the ink mask.
+size_t Graph::close_forks() {
+  if (!on_ink_) return 0;
+  size_t done = 0;
+  for (size_t ji = 0; ji < r_.vertices.size(); ++ji) {
+    const int j = static_cast<int>(ji);
+    if (degree(j) != 3) continue;
+    for (int si = 0; si < 3; ++si) {
+      const int stem = inc_[j][si];
+      const int s1 = other(stem, j);
+      const double ws = width(stem);
+      // Each arm's straight course: the line through its points 1.5 and 5 stroke widths from the
+      // junction along it (or its end, if nearer); its vertices nearer than the first point bend
+      // into the junction's blob and go, if they lie within half a width of the new last edge.
+      struct Arm {
+        int start = -1;          // the first vertex kept, 1.5 widths along or more
+        std::vector<int> bent;   // the vertices between the junction and `start`
+        std::vector<int> edges;  // the edges from the junction to `start`
+        Vec2 near, dir;          // the course: its point nearer the junction, and towards it
+      } arm[2];
+      bool ok = true;
+      for (int k = 0, a = 0; k < 3 && ok; ++k) {
+        if (k == si) continue;
+        const Walk w = walk_from_edge(j, inc_[j][k], 2 * kForkFar * max_width_);
+        Arm& m = arm[a++];
+        std::vector<int> chain{j};
+        for (int v : w.inner) chain.push_back(v);
+        chain.push_back(w.end);
+        double wa = 0;
+        for (int e : w.edges) wa = std::max(wa, std::min(width(e), ws));
+        const double l1 = kForkNear * wa, l2 = kForkFar * wa;
+        // The points at arc lengths l1 and l2 (l2 clamped to the chain's end).
+        double arc = 0;
+        Vec2 p1{}, p2{};
+        bool have1 = false, have2 = false;
+        for (size_t i = 0; i + 1 < chain.size() && !have2; ++i) {
+          const Vec2 q0 = pos(chain[i]), q1 = pos(chain[i + 1]);
+          const double len = dist(q0, q1);
+          auto at = [&](double l) { const double t = len > 0 ? (l - arc) / len : 0; return Vec2{q0.x + t * (q1.x - q0.x), q0.y + t * (q1.y - q0.y)}; };
+          if (!have1 && arc + len >= l1) { p1 = at(l1); have1 = true; }
+          if (have1 && arc + len >= l2) { p2 = at(l2); have2 = true; }
+          if (!have1) {
+            m.edges.push_back(w.edges[i]);
+            if (i + 1 < chain.size() - 1) m.bent.push_back(chain[i + 1]);
+          } else if (m.start < 0) {
+            m.edges.push_back(w.edges[i]);
+            m.start = chain[i + 1];
+          }
+          arc += len;
+        }
+        if (!have2 && have1) p2 = pos(chain.back()), have2 = dist(p1, p2) >= wa;
+        if (!have1 || !have2 || m.start < 0) { ok = false; break; }
+        const double len = dist(p1, p2);
+        m.near = p1;
+        m.dir = {(p1.x - p2.x) / len, (p1.y - p2.y) / len};
+      }
+      if (!ok) continue;
+      // Three separate chains (no triangle through the junction), so that the moves make no
+      // doubled edge.
+      for (const Arm& m : arm) {
+        ok = ok && m.start != s1 && std::find(m.bent.begin(), m.bent.end(), s1) == m.bent.end();
+        for (int f : inc_[m.start])
+          ok = ok && (other(f, m.start) != j || std::find(m.edges.begin(), m.edges.end(), f) != m.edges.end());
+      }
+      if (!ok || arm[0].start == arm[1].start) continue;
+      // Acute: the arms' courses within 60 degrees of each other.
+      if (arm[0].dir.x * arm[1].dir.x + arm[0].dir.y * arm[1].dir.y < kForkCos) continue;
+      // Where the two courses meet, ahead of both.
+      const Vec2 n0 = arm[0].near, n1 = arm[1].near, d0 = arm[0].dir, d1 = arm[1].dir;
+      // (Nearly parallel courses, under 15 degrees apart, are strands of one stroke, not a fork.)
+      const double den = d0.x * d1.y - d0.y * d1.x;
+      if (std::abs(den) < kCornerSine) continue;
+      const Vec2 d{n1.x - n0.x, n1.y - n0.y};
+      const double t0 = (d.x * d1.y - d.y * d1.x) / den, t1 = (d.x * d0.y - d.y * d0.x) / den;
+      if (t0 < 0 || t1 < 0) continue;
+      const Vec2 x{n0.x + t0 * d0.x, n0.y + t0 * d0.y};
+      // On the stem, beyond the junction by half a width to a few widths: the stem's vertices
+      // passed (or within a quarter width of the new place) go, if they lie within half a width of
+      // the stem's course from the junction.
+      const Walk sw = walk_from_edge(j, stem, kForkReach * ws);
+      std::vector<int> schain{j};
+      for (int v : sw.inner) schain.push_back(v);
+      schain.push_back(sw.end);
+      size_t seg = 0;
+      Vec2 p{};
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i + 1 < schain.size(); ++i) {
+        const Vec2 q = closest_on_segment(pos(schain[i]), pos(schain[i + 1]), x).first;
+        if (dist(q, x) < best) best = dist(q, x), p = q, seg = i;
+      }
+      if (best > 0.5 * ws || dist(p, pos(j)) < 0.5 * ws || dist(p, pos(j)) > kForkReach * ws) continue;
+      if (dist(p, pos(schain[seg + 1])) < 0.25 * ws) ++seg;  // that vertex goes too
+      if (seg + 1 >= schain.size() || dist(p, pos(schain[seg + 1])) < 0.25 * ws) continue;
+      std::vector<int> passed(schain.begin() + 1, schain.begin() + 1 + seg);
+      const int s_next = schain[seg + 1];
+      bool straight = true;
+      for (int v : passed) straight = straight && dist(pos(v), closest_on_segment(pos(j), p, pos(v)).first) <= 0.5 * ws;
+      for (const Arm& m : arm)
+        for (size_t i = 1; i <= seg + 1; ++i)
+          straight = straight && schain[i] != m.start && std::find(m.bent.begin(), m.bent.end(), schain[i]) == m.bent.end();
+      if (!straight) continue;
+      // The arms' new last edges, from where their courses start, over ink and crossing nothing.
+      std::vector<int> mine(sw.edges.begin(), sw.edges.begin() + seg + 1);
+      for (const Arm& m : arm) mine.insert(mine.end(), m.edges.begin(), m.edges.end());
+      bool clear = !crosses(p, pos(s_next), j, s_next, mine);
+      for (const Arm& m : arm) {
+        clear = clear && over_ink(m.near, p) && !crosses(pos(m.start), p, m.start, j, mine);
+        for (int v : m.bent) clear = clear && dist(pos(v), closest_on_segment(pos(m.start), p, pos(v)).first) <= 0.5 * ws;
+      }
+      if (!clear) continue;
+      for (const Arm& m : arm)
+        for (int v : m.bent) remove_degree2(v);
+      for (int v : passed) remove_degree2(v);
+      r_.vertices[j] = p;
+      for (int e : inc_[j]) register_edge(e);
+      ++done;
+      break;
+    }
+  }
+  return done;
+}
+
 bool Graph::is_spur(const Walk& walk) const {
   const int cur = walk.end, prev = walk.last_edge;
   if (degree(cur) < 3) return false;
@@ -1182,6 +1315,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.merge > 0) stats.merged = g.merge_junctions();
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
+  if (options.fork) stats.forks = g.close_forks();
   if (options.undouble > 0) stats.loops = g.drop_loops();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
   if (options.fold > 0) stats.unfolded = g.unfold();
