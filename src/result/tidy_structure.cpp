@@ -923,6 +923,10 @@ size_t Graph::close_forks() {
         for (int f : inc_[m.start])
           ok = ok && (other(f, m.start) != j || std::find(m.edges.begin(), m.edges.end(), f) != m.edges.end());
       }
+      // (and no loop: neither arm comes back to the junction or meets the other)
+      for (const Arm& m : arm) ok = ok && m.start != j;
+      for (int v : arm[0].bent) ok = ok && v != arm[1].start && std::find(arm[1].bent.begin(), arm[1].bent.end(), v) == arm[1].bent.end();
+      for (int v : arm[1].bent) ok = ok && v != arm[0].start;
       if (!ok || arm[0].start == arm[1].start) continue;
       // Acute: the arms' courses within 60 degrees of each other.
       if (arm[0].dir.x * arm[1].dir.x + arm[0].dir.y * arm[1].dir.y < kForkCos) continue;
@@ -954,7 +958,7 @@ size_t Graph::close_forks() {
       if (seg + 1 >= schain.size() || dist(p, pos(schain[seg + 1])) < 0.25 * ws) continue;
       std::vector<int> passed(schain.begin() + 1, schain.begin() + 1 + seg);
       const int s_next = schain[seg + 1];
-      bool straight = true;
+      bool straight = s_next != j;
       for (int v : passed) straight = straight && dist(pos(v), closest_on_segment(pos(j), p, pos(v)).first) <= 0.5 * ws;
       for (const Arm& m : arm)
         for (size_t i = 1; i <= seg + 1; ++i)
