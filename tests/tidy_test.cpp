@@ -238,6 +238,32 @@ TEST(Tidy, KinksInsideAJunctionsInkAreStraightened) {
   }
 }
 
+TEST(Tidy, JogsTiedToAJunctionByJoinsAreStraightenedWhenTheirNeighbourMoves) {
+  // An X of strokes 8 wide whose vertical was joined to the junction by two links (ends that
+  // snapped onto it), each end 2 px aside, 4 px from it; the vertices above and below them sit on
+  // the chords and go first, which keeps the ends in place in that pass. A second look at the
+  // vertices tied to a junction by a link straightens them: one vertex of degree 4, none of 2.
+  Builder b;
+  const int j = b.vertex(0, 0);
+  b.edge(j, b.vertex(-60, 0), 8, 8);
+  b.edge(j, b.vertex(60, 0), 8, 8);
+  for (const double side : {-1.0, 1.0}) {
+    const int end = b.vertex(-2, 4 * side), mid = b.vertex(-1.5, 18 * side), far = b.vertex(0, 60 * side);
+    b.edge(far, mid, 8, 8);
+    b.edge(mid, end, 8, 8);
+    b.edge(end, j, 8, 0);  // the link: no ink
+  }
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.curve_offset = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.straightened, 4u);
+  EXPECT_EQ(with_degree(b.r, 4).size(), 1u);
+  EXPECT_EQ(with_degree(b.r, 2).size(), 0u);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
 TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   // A stroke 6 wide: a vertex 1.5 px off the chord of neighbours 8 px apart is noise and goes;
   // the same offset between neighbours 40 px apart is a bend and stays.
