@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <random>
 
 using namespace otvec;
 using namespace otvec::test;
@@ -352,6 +353,58 @@ TEST(Raster, PinholesInAStrokeDoNotMoveItsCentreline) {
     if (p.x < 30 || p.x > 170) continue;
     EXPECT_NEAR(p.y, 35.5, 0.01) << "at x " << p.x;
     EXPECT_NEAR(p.width, 11, 1.0) << "at x " << p.x;
+  }
+}
+
+TEST(Raster, PinholesFilledAreThoseOfTheirDefinition) {
+  // The mask's pinholes, against their definition computed the long way with OpenCV: page
+  // components (4-connected) of at most 4 pixels, filled where, with all of them filled, the
+  // distance transform (L2, 5 x 5 mask) reaches 2 or more in them. Random strokes, salt and
+  // pepper, and ink along the image's edges (holes touching the border).
+  TempDir dir;
+  for (int seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed);
+    cv::Mat img(90 + 10 * seed, 120, CV_8UC1, cv::Scalar(255));
+    std::uniform_int_distribution<int> ux(0, img.cols - 1), uy(0, img.rows - 1), th(2, 12);
+    for (int k = 0; k < 8; ++k) cv::line(img, {ux(rng), uy(rng)}, {ux(rng), uy(rng)}, cv::Scalar(0), th(rng));
+    cv::rectangle(img, {0, 0}, {img.cols - 1, 6}, cv::Scalar(0), cv::FILLED);
+    cv::rectangle(img, {0, 0}, {6, img.rows - 1}, cv::Scalar(0), cv::FILLED);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const double r = u(rng);
+        if (r < 0.02 * seed) img.at<uint8_t>(y, x) = 255;
+        else if (r > 1 - 0.01 * seed) img.at<uint8_t>(y, x) = 0;
+      }
+    RasterOptions o;
+    o.threshold_kind = ThresholdKind::Value;
+    o.threshold = 0.5;
+    o.stroke_widths = true;
+    const RasterPoints rp = read_image_points(write_image(dir, "salt.png", img), o);
+    // The definition.
+    cv::Mat ink = img < 128, page = img >= 128, labels, stats, centroids, filled = ink.clone(), dist;
+    const int n = cv::connectedComponentsWithStats(page, labels, stats, centroids, 4, CV_32S);
+    std::vector<char> small(n, 0);
+    for (int i = 1; i < n; ++i) small[i] = stats.at<int>(i, cv::CC_STAT_AREA) <= 4;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x)
+        if (page.at<uint8_t>(y, x) && small[labels.at<int>(y, x)]) filled.at<uint8_t>(y, x) = 255;
+    cv::distanceTransform(filled, dist, cv::DIST_L2, cv::DIST_MASK_5);
+    std::vector<float> depth(n, 0);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x)
+        if (page.at<uint8_t>(y, x)) depth[labels.at<int>(y, x)] = std::max(depth[labels.at<int>(y, x)], dist.at<float>(y, x));
+    size_t holes = 0, differ = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const bool in_page = page.at<uint8_t>(y, x) != 0;
+        const int l = labels.at<int>(y, x);
+        const bool expect = !in_page || (small[l] && depth[l] >= 2.0f);
+        holes += in_page && expect;
+        differ += rp.mask.covers(x + 0.5, y + 0.5) != expect;
+      }
+    EXPECT_EQ(differ, 0u) << "seed " << seed;
+    EXPECT_GT(holes, 0u) << "seed " << seed;
   }
 }
 

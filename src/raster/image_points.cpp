@@ -134,33 +134,70 @@ float bilinear(const cv::Mat& m, float x, float y) {
 // width and centreline, do not see them. Shallower blobs (a pocket between a speck and a stroke)
 // stay. Only the mask changes: no point is added.
 void fill_pinholes(cv::Mat& ink) {
-  cv::Mat page = ink == 0, labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(page, labels, stats, centroids, 4, CV_32S);
-  std::vector<uint8_t> hole(n, 0);
-  bool any = false;
-  for (int i = 1; i < n; ++i) any |= hole[i] = stats.at<int>(i, cv::CC_STAT_AREA) <= kPinhole;
-  if (!any) return;
-  auto fill = [&](cv::Mat& out) {
-    for (int y = 0; y < ink.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      const uint8_t* k = ink.ptr<uint8_t>(y);
-      uint8_t* o = out.ptr<uint8_t>(y);
-      for (int x = 0; x < ink.cols; ++x) o[x] = hole[l[x]] ? 255 : k[x];
+  // Page components (4-connected) of at most kPinhole pixels, grown from the runs of page pixels
+  // no longer than that along the rows (a longer run is in a larger component). Marks in the
+  // mask while it works: kBig a page pixel known to be in a larger component, kHole one in a
+  // small one, kSeen one in the component being grown.
+  constexpr uint8_t kPage = 0, kBig = 1, kHole = 2, kSeen = 3;
+  const int rows = ink.rows, cols = ink.cols;
+  std::vector<std::vector<cv::Point>> holes;
+  std::vector<cv::Point> big, grown, stack;
+  auto at = [&](int x, int y) -> uint8_t& { return ink.at<uint8_t>(y, x); };
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* row = ink.ptr<uint8_t>(y);
+    for (int x0 = 0; x0 < cols;) {
+      if (row[x0] != kPage) { ++x0; continue; }
+      int x1 = x0;
+      while (x1 < cols && row[x1] == kPage) ++x1;
+      if (x1 - x0 <= kPinhole) {
+        grown.clear();
+        stack.assign(1, {x0, y});
+        at(x0, y) = kSeen;
+        bool small = true;
+        while (!stack.empty() && small) {
+          const cv::Point p = stack.back();
+          stack.pop_back();
+          grown.push_back(p);
+          for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+            const cv::Point q = p + d;
+            if (q.x < 0 || q.y < 0 || q.x >= cols || q.y >= rows) continue;
+            uint8_t& v = at(q.x, q.y);
+            if (v == kBig) small = false;
+            if (v != kPage) continue;
+            v = kSeen;
+            stack.push_back(q);
+          }
+          if (grown.size() + stack.size() > static_cast<size_t>(kPinhole)) small = false;
+        }
+        grown.insert(grown.end(), stack.begin(), stack.end());
+        for (const cv::Point& p : grown) at(p.x, p.y) = small ? kHole : kBig;
+        if (small) holes.push_back(grown);
+        else big.insert(big.end(), grown.begin(), grown.end());
+      }
+      x0 = x1;
     }
-  };
-  // Depth of each hole: the largest distance to the page of its pixels once it is filled.
-  cv::Mat filled(ink.size(), CV_8U), dist;
-  fill(filled);
-  cv::distanceTransform(filled, dist, cv::DIST_L2, cv::DIST_MASK_5);
-  std::vector<float> depth(n, 0);
-  for (int y = 0; y < ink.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const float* d = dist.ptr<float>(y);
-    for (int x = 0; x < ink.cols; ++x)
-      if (hole[l[x]]) depth[l[x]] = std::max(depth[l[x]], d[x]);
   }
-  for (int i = 1; i < n; ++i) hole[i] = hole[i] && depth[i] >= kPinholeDepth;
-  fill(ink);
+  // A hole is filled when it lies deep in the ink: once all small holes are filled, one of its
+  // pixels has no page among its eight neighbours, i.e. its distance to the page is 2 or more
+  // (the 5 x 5 chamfer distance of the L2 distance transform, which counts the outside of the
+  // image as far).
+  auto is_page = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= cols || y >= rows) return false;
+    const uint8_t v = at(x, y);
+    return v == kPage || v == kBig;
+  };
+  std::vector<char> deep(holes.size(), 0);
+  for (size_t h = 0; h < holes.size(); ++h)
+    for (const cv::Point& p : holes[h]) {
+      bool inside = true;
+      for (int dy = -1; dy <= 1 && inside; ++dy)
+        for (int dx = -1; dx <= 1 && inside; ++dx) inside = !is_page(p.x + dx, p.y + dy);
+      if (inside) { deep[h] = 1; break; }
+    }
+  static_assert(kPinholeDepth == 2.0f, "the test above is for a depth of 2");
+  for (size_t h = 0; h < holes.size(); ++h)
+    for (const cv::Point& p : holes[h]) at(p.x, p.y) = deep[h] ? 255 : kPage;
+  for (const cv::Point& p : big) at(p.x, p.y) = kPage;
 }
 
 void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat& dist, double unit_len, bool contract,
