@@ -778,28 +778,40 @@ TEST(Tidy, SpursDoNotReachAcrossPaper) {
 
 TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
   // Noisy crossing lines and a star with outliers, through the engine, then tidied.
-  size_t runs = 0;
+  size_t runs = 0, forks = 0;
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     auto pts = sample_polyline({{0, 50}, {100, 50}}, false, 300);
     const auto v = sample_polyline({{50, 0}, {50, 100}}, false, 300);
     pts.insert(pts.end(), v.begin(), v.end());
     const auto star = sample_polyline(star_corners(5, 40, 18, {160, 50}), true, 600);
     pts.insert(pts.end(), star.begin(), star.end());
+    // An acute fork: two strokes meeting at 37 degrees that go on as one.
+    for (const auto& arm : {std::vector<Vec2>{{230, 0}, {250, 60}, {250, 100}}, std::vector<Vec2>{{270, 0}, {250, 60}}}) {
+      const auto a = sample_polyline(arm, false, 200);
+      pts.insert(pts.end(), a.begin(), a.end());
+    }
     add_noise(pts, 0.8, seed);
     add_outliers(pts, 40, 0, 0, 210, 100, seed + 100);
     ReconstructOptions o;
     o.tolerance = 1.5;
     o.seed = seed;
-    ReconstructResult res = reconstruct(pts, o);
+    const ReconstructResult res = reconstruct(pts, o);
     const double mass = mass_of(res.result);
     TidyOptions to;
     to.min_width = 3;
-    tidy_structure(res.result, to);
-    EXPECT_FALSE(has_crossing_edges(res.result)) << "seed " << seed;
-    EXPECT_NEAR(mass_of(res.result), mass, 1e-9 * mass) << "seed " << seed;
+    // Without the ink, and with ink everywhere (every join over ink allowed: the longest snaps,
+    // joins of kissing paths and fork closings all apply).
+    for (const bool ink : {false, true}) {
+      Reconstruction r = res.result;
+      const TidyStats st = ink ? tidy_structure(r, to, {}, [](double, double) { return true; }) : tidy_structure(r, to);
+      EXPECT_FALSE(has_crossing_edges(r)) << "seed " << seed << " ink " << ink;
+      EXPECT_NEAR(mass_of(r), mass, 1e-9 * mass) << "seed " << seed << " ink " << ink;
+      forks += st.forks;
+    }
     ++runs;
   }
   EXPECT_EQ(runs, 20u);
+  EXPECT_GT(forks, 0u);  // the fork step did move junctions of the engine's output
 }
 
 // Points along a polyline, one every `step`, mass 1.
