@@ -56,6 +56,17 @@ struct Pixels {
   void row_as(int row, Fn& fn) const {
     const T* p = img.ptr<T>(row);
     const int c = img.channels();
+    if constexpr (sizeof(T) == 1) {
+      if (c == 1) {  // 8-bit gray, the common case: the same values from a table
+        static const std::array<double, 256> lum = [] {
+          std::array<double, 256> t{};
+          for (int v = 0; v < 256; ++v) t[v] = unit(static_cast<uint8_t>(v));
+          return t;
+        }();
+        for (int x = 0; x < img.cols; ++x) fn(x, lum[p[x]], 1.0);
+        return;
+      }
+    }
     for (int x = 0; x < img.cols; ++x, p += c) {
       double lum, alpha = 1;
       if (c == 1) lum = unit(p[0]);
