@@ -589,14 +589,14 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   // Two strokes 8 wide converge onto a line; the wedge of ink between them is a blob the engine
   // left as isolated vertices, so both ends stop 22-25 px (about 3 widths) short of the line, over
   // ink all the way (as on ho_antenna at x 85, y 822).
-  Builder b;
-  const int h0 = b.vertex(0, 0), h1 = b.vertex(200, 0);
-  b.edge(h0, h1, 8, 8);
-  const int u0 = b.vertex(70, 80), u1 = b.vertex(95, 25);
-  b.edge(u0, u1, 8, 8);
-  const int p0 = b.vertex(130, 80), p1 = b.vertex(104, 22);
-  b.edge(p0, p1, 8, 8);
+  auto make = [](Builder& b) {
+    b.edge(b.vertex(0, 0), b.vertex(200, 0), 8, 8);
+    b.edge(b.vertex(70, 80), b.vertex(95, 25), 8, 8);
+    b.edge(b.vertex(130, 80), b.vertex(104, 22), 8, 8);
+  };
   auto on_ink = [](double x, double y) { return y >= -4 && y <= 80 && x >= 60 && x <= 140; };
+  Builder b;
+  make(b);
   const double mass = mass_of(b.r);
   const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
   EXPECT_EQ(st.snapped, 2u);
@@ -605,18 +605,12 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   EXPECT_FALSE(has_crossing_edges(b.r));
   // Across paper, or given less reach over ink, they stay where they are.
   Builder c;
-  const int c0 = c.vertex(0, 0), c1 = c.vertex(200, 0);
-  c.edge(c0, c1, 8, 8);
-  const int c2 = c.vertex(70, 80), c3 = c.vertex(95, 25);
-  c.edge(c2, c3, 8, 8);
+  make(c);
   EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
   TidyOptions near;
   near.snap_ink_max = 20;
   Builder d;
-  const int d0 = d.vertex(0, 0), d1 = d.vertex(200, 0);
-  d.edge(d0, d1, 8, 8);
-  const int d2 = d.vertex(70, 80), d3 = d.vertex(95, 25);
-  d.edge(d2, d3, 8, 8);
+  make(d);
   EXPECT_EQ(tidy_structure(d.r, near, {}, on_ink).snapped, 0u);
 }
 
