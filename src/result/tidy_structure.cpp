@@ -910,8 +910,8 @@ size_t Graph::close_forks() {
           arc += len;
         }
         if (!have2 && have1) p2 = pos(chain.back()), have2 = dist(p1, p2) >= wa;
-        if (!have1 || !have2 || m.start < 0) { ok = false; break; }
         const double len = dist(p1, p2);
+        if (!have1 || !have2 || m.start < 0 || !(len > 0)) { ok = false; break; }
         m.near = p1;
         m.dir = {(p1.x - p2.x) / len, (p1.y - p2.y) / len};
       }
