@@ -53,6 +53,9 @@ std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return {{a.x + t * ux, a.y + t * uy}, t};
 }
 
+// The distance from p to segment (a, b).
+double dist_to_segment(Vec2 a, Vec2 b, Vec2 p) { return dist(p, closest_on_segment(a, b, p).first); }
+
 // Points on a uniform grid, for the points beside one edge.
 struct PointGrid {
   double cell, x0, y0;
@@ -649,7 +652,7 @@ size_t Graph::undouble() {
     double worst = 0;
     for (const Vec2& x : p) {
       double best = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k + 1 < q.size(); ++k) best = std::min(best, dist(x, closest_on_segment(q[k], q[k + 1], x).first));
+      for (size_t k = 0; k + 1 < q.size(); ++k) best = std::min(best, dist_to_segment(q[k], q[k + 1], x));
       worst = std::max(worst, best);
     }
     return worst;
@@ -959,7 +962,7 @@ size_t Graph::close_forks() {
       std::vector<int> passed(schain.begin() + 1, schain.begin() + 1 + seg);
       const int s_next = schain[seg + 1];
       bool straight = s_next != j;
-      for (int v : passed) straight = straight && dist(pos(v), closest_on_segment(pos(j), p, pos(v)).first) <= 0.5 * ws;
+      for (int v : passed) straight = straight && dist_to_segment(pos(j), p, pos(v)) <= 0.5 * ws;
       for (const Arm& m : arm)
         for (size_t i = 1; i <= seg + 1; ++i)
           straight = straight && schain[i] != m.start && std::find(m.bent.begin(), m.bent.end(), schain[i]) == m.bent.end();
@@ -970,7 +973,7 @@ size_t Graph::close_forks() {
       bool clear = !crosses(p, pos(s_next), j, s_next, mine);
       for (const Arm& m : arm) {
         clear = clear && over_ink(m.near, p) && !crosses(pos(m.start), p, m.start, j, mine);
-        for (int v : m.bent) clear = clear && dist(pos(v), closest_on_segment(pos(m.start), p, pos(v)).first) <= 0.5 * ws;
+        for (int v : m.bent) clear = clear && dist_to_segment(pos(m.start), p, pos(v)) <= 0.5 * ws;
       }
       if (!clear) continue;
       for (const Arm& m : arm)
@@ -1040,7 +1043,7 @@ size_t Graph::straighten(double deviation, double wiggle, bool links_only) {
     if (degree(v) != 2) continue;
     const int a = other(inc_[v][0], v), b = other(inc_[v][1], v);
     if (a == b) continue;
-    const double d = dist(pos(v), closest_on_segment(pos(a), pos(b), pos(v)).first);
+    const double d = dist_to_segment(pos(a), pos(b), pos(v));
     // Within a short stretch (neighbours under two stroke widths apart) a kink up to `wiggle`
     // stroke widths deep is noise.
     const double w = std::max(width(inc_[v][0]), width(inc_[v][1]));
@@ -1105,7 +1108,7 @@ size_t Graph::unfold() {
         bool adjacent = false;
         for (int f : inc_[a]) adjacent |= other(f, a) == b;
         if (adjacent || crosses(pos(a), pos(b), a, b, {inc_[x][0], inc_[x][1]})) continue;
-        const double d = dist(pos(x), closest_on_segment(pos(a), pos(b), pos(x)).first);
+        const double d = dist_to_segment(pos(a), pos(b), pos(x));
         if (d < best_d) best_d = d, best = x;
       }
       if (best < 0) continue;
