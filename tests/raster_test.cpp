@@ -338,6 +338,38 @@ TEST(Raster, StrokeWidthsAndContraction) {
   }
 }
 
+// A pixel goes to the axis of its own stroke, not to that of a thinner stroke across a gap that
+// is nearer to it: the nearest ridge pixel is sought through the ink (the chamfer mask's knight
+// moves may jump a gap of one pixel, not two). An 11 px band, two rows of page, a 1 px line: the
+// band's edge row is 3 px from the line's axis and 5 px from its own.
+TEST(Raster, PixelsGoToTheAxisOfTheirOwnStroke) {
+  TempDir dir;
+  cv::Mat img(80, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {20, 30}, {179, 40}, cv::Scalar(0), cv::FILLED);  // centre y = 35.5
+  cv::line(img, {20, 43}, {179, 43}, cv::Scalar(0));                    // centre y = 43.5
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.stroke_widths = true;
+  o.contract = true;
+  const RasterPoints rp = read_image_points(write_image(dir, "two.png", img), o);
+  // The points are those of the kept pixels, in row-major order.
+  size_t i = 0;
+  int checked = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      if (img.at<uint8_t>(y, x) != 0) continue;
+      ASSERT_LT(i, rp.points.points.size());
+      const WeightedPoint& p = rp.points.points[i++];
+      if (x < 30 || x > 170) continue;  // away from the ends
+      ++checked;
+      const bool band = y <= 40;
+      EXPECT_NEAR(p.y, band ? 35.5 : 43.5, 0.01) << "pixel " << x << ", " << y;
+      EXPECT_NEAR(p.width, band ? 11 : 1, 1.0) << "pixel " << x << ", " << y;
+    }
+  EXPECT_EQ(i, rp.points.points.size());
+  EXPECT_EQ(checked, 141 * 12);
+}
+
 // Pinholes: white pixels inside a stroke (salt noise) leave its centreline and width as they are.
 TEST(Raster, PinholesInAStrokeDoNotMoveItsCentreline) {
   TempDir dir;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace otvec {
@@ -211,6 +212,79 @@ void fill_pinholes(cv::Mat& ink) {
   for (const cv::Point& p : big) at(p.x, p.y) = kPage;
 }
 
+// For every ink pixel, 1 + the index in `ridge` of the ridge pixel nearest to it through the
+// ink, or 0 when none is reached: the 5 x 5 chamfer distance transform (weights 1, 1.4 and
+// 2.1969, as OpenCV's for L2) from the ridge pixels over the ink alone (a knight's move of the
+// mask may jump a gap of one pixel), in a forward and a backward raster scan, each ink pixel
+// taking the label of the neighbour it is nearest through. Off the ink the labels are undefined.
+// (OpenCV's labelled transform runs over the whole image, page included: four times the work on
+// a page of line art, and a pixel could take the axis of another stroke across the page.)
+cv::Mat nearest_ridge(const cv::Mat& ink, const std::vector<cv::Point>& ridge) {
+  const int rows = ink.rows, cols = ink.cols;
+  constexpr float kA = 1.0f, kB = 1.4f, kC = 2.1969f;
+  constexpr float kFar = std::numeric_limits<float>::infinity();
+  cv::Mat label(rows, cols, CV_32S), dist(rows, cols, CV_32F);
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* k = ink.ptr<uint8_t>(y);
+    int* l = label.ptr<int>(y);
+    float* d = dist.ptr<float>(y);
+    for (int x = 0; x < cols; ++x)
+      if (k[x]) { l[x] = 0; d[x] = kFar; }
+  }
+  for (size_t i = 0; i < ridge.size(); ++i) {
+    label.at<int>(ridge[i].y, ridge[i].x) = static_cast<int>(i) + 1;
+    dist.at<float>(ridge[i].y, ridge[i].x) = 0;
+  }
+  // One scan, rows and columns ascending (dir 1) or descending (-1), over the half of the mask
+  // already passed: x - dir in this row, x - dir .. x + dir in the row before, x -+ dir two rows
+  // before, x -+ 2 dir in the row before (in this order: the first of equal distances wins).
+  auto scan = [&](int dir) {
+    const int y0 = dir > 0 ? 0 : rows - 1, x0 = dir > 0 ? 0 : cols - 1;
+    for (int y = y0; y >= 0 && y < rows; y += dir) {
+      const uint8_t* k = ink.ptr<uint8_t>(y);
+      float* d = dist.ptr<float>(y);
+      int* l = label.ptr<int>(y);
+      const int y1 = y - dir, y2 = y - 2 * dir;
+      const bool has1 = y1 >= 0 && y1 < rows, has2 = y2 >= 0 && y2 < rows;
+      const uint8_t* k1 = has1 ? ink.ptr<uint8_t>(y1) : nullptr;
+      const float* d1 = has1 ? dist.ptr<float>(y1) : nullptr;
+      const int* l1 = has1 ? label.ptr<int>(y1) : nullptr;
+      const uint8_t* k2 = has2 ? ink.ptr<uint8_t>(y2) : nullptr;
+      const float* d2 = has2 ? dist.ptr<float>(y2) : nullptr;
+      const int* l2 = has2 ? label.ptr<int>(y2) : nullptr;
+      for (int x = x0; x >= 0 && x < cols; x += dir) {
+        if (!k[x] || d[x] == 0) continue;
+        float best = d[x];
+        int lab = l[x];
+        auto take = [&](const uint8_t* kr, const float* dr, const int* lr, int xx, float w) {
+          if (xx < 0 || xx >= cols || !kr[xx]) return;
+          const float c = dr[xx] + w;
+          if (c < best) { best = c; lab = lr[xx]; }
+        };
+        take(k, d, l, x - dir, kA);
+        if (has1) {
+          take(k1, d1, l1, x - dir, kB);
+          take(k1, d1, l1, x, kA);
+          take(k1, d1, l1, x + dir, kB);
+        }
+        if (has2) {
+          take(k2, d2, l2, x - dir, kC);
+          take(k2, d2, l2, x + dir, kC);
+        }
+        if (has1) {
+          take(k1, d1, l1, x - 2 * dir, kC);
+          take(k1, d1, l1, x + 2 * dir, kC);
+        }
+        d[x] = best;
+        l[x] = lab;
+      }
+    }
+  };
+  scan(1);
+  scan(-1);
+  return label;
+}
+
 void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat& dist, double unit_len, bool contract,
                           std::vector<WeightedPoint>& pts) {
   const int rows = kept.rows, cols = kept.cols;
@@ -250,8 +324,7 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < cols; ++x)
       if (!not_ridge.at<uint8_t>(y, x)) ridge.push_back({x, y});
-  cv::Mat to_ridge, label;
-  cv::distanceTransform(not_ridge, to_ridge, label, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  const cv::Mat label = nearest_ridge(ink, ridge);
   size_t i = 0;
   for (int y = 0; y < rows; ++y) {
     const uint8_t* k = kept.ptr<uint8_t>(y);
