@@ -150,18 +150,21 @@ void fill_pinholes(cv::Mat& ink) {
   // no longer than that along the rows (a longer run is in a larger component). Marks in the
   // mask while it works: kBig a page pixel known to be in a larger component, kHole one in a
   // small one, kSeen one in the component being grown.
-  constexpr uint8_t kPage = 0, kBig = 1, kHole = 2, kSeen = 3;
+  constexpr uint8_t kPage = 0, kBig = 1, kHole = 2, kSeen = 3, kInk = 255;
   const int rows = ink.rows, cols = ink.cols;
-  std::vector<std::vector<cv::Point>> holes;
-  std::vector<cv::Point> big, grown, stack;
+  std::vector<cv::Point> holes, grown, stack;  // the small components' pixels, one after another
+  std::vector<size_t> hole_end;                // where each ends in `holes`
   auto at = [&](int x, int y) -> uint8_t& { return ink.at<uint8_t>(y, x); };
   for (int y = 0; y < rows; ++y) {
     const uint8_t* row = ink.ptr<uint8_t>(y);
     for (int x0 = 0; x0 < cols;) {
-      if (row[x0] != kPage) { ++x0; continue; }
+      if (row[x0] == kInk) { ++x0; continue; }
+      // A run of page pixels is in one component: one already marked is done with (counting
+      // marked pixels as page keeps the runs whole, so that they do not seed more growths).
       int x1 = x0;
-      while (x1 < cols && row[x1] == kPage) ++x1;
-      if (x1 - x0 <= kPinhole) {
+      bool fresh = true;
+      for (; x1 < cols && row[x1] != kInk; ++x1) fresh = fresh && row[x1] == kPage;
+      if (fresh && x1 - x0 <= kPinhole) {
         grown.clear();
         stack.assign(1, {x0, y});
         at(x0, y) = kSeen;
@@ -183,8 +186,10 @@ void fill_pinholes(cv::Mat& ink) {
         }
         grown.insert(grown.end(), stack.begin(), stack.end());
         for (const cv::Point& p : grown) at(p.x, p.y) = small ? kHole : kBig;
-        if (small) holes.push_back(grown);
-        else big.insert(big.end(), grown.begin(), grown.end());
+        if (small) {
+          holes.insert(holes.end(), grown.begin(), grown.end());
+          hole_end.push_back(holes.size());
+        }
       }
       x0 = x1;
     }
@@ -198,18 +203,24 @@ void fill_pinholes(cv::Mat& ink) {
     const uint8_t v = at(x, y);
     return v == kPage || v == kBig;
   };
-  std::vector<char> deep(holes.size(), 0);
-  for (size_t h = 0; h < holes.size(); ++h)
-    for (const cv::Point& p : holes[h]) {
+  std::vector<char> deep(hole_end.size(), 0);
+  for (size_t h = 0; h < hole_end.size(); ++h)
+    for (size_t i = h ? hole_end[h - 1] : 0; i < hole_end[h]; ++i) {
+      const cv::Point& p = holes[i];
       bool inside = true;
       for (int dy = -1; dy <= 1 && inside; ++dy)
         for (int dx = -1; dx <= 1 && inside; ++dx) inside = !is_page(p.x + dx, p.y + dy);
       if (inside) { deep[h] = 1; break; }
     }
   static_assert(kPinholeDepth == 2.0f, "the test above is for a depth of 2");
-  for (size_t h = 0; h < holes.size(); ++h)
-    for (const cv::Point& p : holes[h]) at(p.x, p.y) = deep[h] ? 255 : kPage;
-  for (const cv::Point& p : big) at(p.x, p.y) = kPage;
+  for (size_t h = 0; h < hole_end.size(); ++h)
+    for (size_t i = h ? hole_end[h - 1] : 0; i < hole_end[h]; ++i) at(holes[i].x, holes[i].y) = deep[h] ? 255 : kPage;
+  // The pixels of larger components are page again.
+  for (int y = 0; y < rows; ++y) {
+    uint8_t* row = ink.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x)
+      if (row[x] == kBig) row[x] = kPage;
+  }
 }
 
 // For every ink pixel, 1 + the index in `ridge` of the ridge pixel nearest to it through the
