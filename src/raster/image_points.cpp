@@ -380,6 +380,27 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   }
 }
 
+// Sorts (cell key, index) pairs as std::sort would, the key being (cell row << 32 | cell column):
+// by rows through a counting sort (stable, so the indices stay in order), then each row's few
+// pairs by column. (The points come in row-major order of their pixels, so the rows are short.)
+void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
+  if (keyed.empty()) return;
+  uint64_t top = 0;
+  for (const auto& k : keyed) top = std::max(top, k.first >> 32);
+  if (top > 4 * keyed.size() + 1024) {  // rows too many for their count: not worth it
+    std::sort(keyed.begin(), keyed.end());
+    return;
+  }
+  std::vector<size_t> start(top + 2, 0);
+  for (const auto& k : keyed) ++start[(k.first >> 32) + 1];
+  for (size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
+  std::vector<std::pair<uint64_t, uint32_t>> out(keyed.size());
+  std::vector<size_t> next(start.begin(), start.end() - 1);
+  for (const auto& k : keyed) out[next[k.first >> 32]++] = k;
+  for (size_t r = 0; r + 1 < start.size(); ++r) std::sort(out.begin() + start[r], out.begin() + start[r + 1]);
+  keyed.swap(out);
+}
+
 // Merges the points within one square cell of side `cell` into one at their centre of mass, with
 // their total mass and mass-weighted width: contraction piles a stroke's pixels onto its ridge,
 // and the engine's work grows with the number of distinct points. Cells in row-major order.
@@ -389,7 +410,7 @@ void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
     const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
     keyed[i] = {(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)};
   }
-  std::sort(keyed.begin(), keyed.end());
+  sort_by_cell(keyed);
   std::vector<WeightedPoint> merged;
   merged.reserve(pts.size() / 2);
   for (size_t i = 0; i < keyed.size();) {
