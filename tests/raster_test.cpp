@@ -388,6 +388,48 @@ TEST(Raster, PinholesInAStrokeDoNotMoveItsCentreline) {
   }
 }
 
+// The speck fraction against its definition computed with OpenCV's labelling: the share of
+// the mask's ink in 8-connected blobs whose area is at most twice the square of their width
+// (twice the largest distance to the page in them). Random strokes and specks of many sizes.
+TEST(Raster, SpeckFractionIsThatOfItsDefinition) {
+  TempDir dir;
+  for (int seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed);
+    cv::Mat img(100 + 10 * seed, 140, CV_8UC1, cv::Scalar(255));
+    std::uniform_int_distribution<int> ux(0, img.cols - 1), uy(0, img.rows - 1), th(1, 9), sz(0, 6);
+    for (int k = 0; k < 2 + seed; ++k) cv::line(img, {ux(rng), uy(rng)}, {ux(rng), uy(rng)}, cv::Scalar(0), th(rng));
+    for (int k = 0; k < 30 * seed; ++k) {
+      const cv::Point p(ux(rng), uy(rng));
+      cv::rectangle(img, p, p + cv::Point(sz(rng), sz(rng)), cv::Scalar(0), cv::FILLED);
+    }
+    RasterOptions o;
+    o.threshold_kind = ThresholdKind::Value;
+    o.threshold = 0.5;
+    o.stroke_widths = true;
+    const RasterPoints rp = read_image_points(write_image(dir, "specks.png", img), o);
+    cv::Mat ink(rp.mask.height, rp.mask.width, CV_8U), labels, stats, centroids, dist;
+    for (int y = 0; y < ink.rows; ++y)
+      for (int x = 0; x < ink.cols; ++x) ink.at<uint8_t>(y, x) = rp.mask.ink[static_cast<size_t>(y) * ink.cols + x] ? 255 : 0;
+    cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_5);
+    const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
+    std::vector<float> radius(n, 0);
+    for (int y = 0; y < ink.rows; ++y)
+      for (int x = 0; x < ink.cols; ++x) {
+        float& r = radius[labels.at<int>(y, x)];
+        r = std::max(r, dist.at<float>(y, x));
+      }
+    double speck = 0, total = 0;
+    for (int i = 1; i < n; ++i) {
+      const double area = stats.at<int>(i, cv::CC_STAT_AREA), width = 2.0 * radius[i];
+      total += area;
+      if (area <= 2 * width * width) speck += area;
+    }
+    EXPECT_GT(speck, 0) << "seed " << seed;
+    EXPECT_LT(speck, total) << "seed " << seed;
+    EXPECT_DOUBLE_EQ(rp.speck_fraction, speck / total) << "seed " << seed;
+  }
+}
+
 TEST(Raster, PinholesFilledAreThoseOfTheirDefinition) {
   // The mask's pinholes, against their definition computed the long way with OpenCV: page
   // components (4-connected) of at most 4 pixels, filled where, with all of them filled, the

@@ -430,19 +430,58 @@ void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
 // square of their width (twice their largest inscribed radius), i.e. no longer than two widths.
 // `dist` is the distance transform of the kept ink.
 double speck_fraction(const cv::Mat& kept, const cv::Mat& dist) {
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(kept, labels, stats, centroids, 8, CV_32S);
-  std::vector<float> radius(n, 0);
+  // The blobs are found as runs of ink along the rows, joined (union-find) to the runs of the
+  // row above that they touch, diagonally included.
+  struct Run { int x0, x1; };  // [x0, x1)
+  std::vector<int> parent;
+  std::vector<double> area;
+  std::vector<float> radius;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a == b) return;
+    if (a > b) std::swap(a, b);
+    parent[b] = a;
+    area[a] += area[b];
+    radius[a] = std::max(radius[a], radius[b]);
+  };
+  std::vector<Run> above, here;
+  std::vector<int> above_id, here_id;
   for (int y = 0; y < kept.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
+    const uint8_t* k = kept.ptr<uint8_t>(y);
     const float* d = dist.ptr<float>(y);
-    for (int x = 0; x < kept.cols; ++x) radius[l[x]] = std::max(radius[l[x]], d[x]);
+    here.clear();
+    here_id.clear();
+    for (int x = 0; x < kept.cols;) {
+      if (!k[x]) { ++x; continue; }
+      const int x0 = x;
+      float r = 0;
+      for (; x < kept.cols && k[x]; ++x) r = std::max(r, d[x]);
+      const int id = static_cast<int>(parent.size());
+      parent.push_back(id);
+      area.push_back(x - x0);
+      radius.push_back(r);
+      here.push_back({x0, x});
+      here_id.push_back(id);
+    }
+    // Runs of both rows in order of x: each touches those above it whose span reaches within one pixel.
+    size_t j = 0;
+    for (size_t i = 0; i < here.size(); ++i) {
+      while (j < above.size() && above[j].x1 < here[i].x0) ++j;  // ends left of this run's reach
+      for (size_t m = j; m < above.size() && above[m].x0 <= here[i].x1; ++m) join(here_id[i], above_id[m]);
+    }
+    above.swap(here);
+    above_id.swap(here_id);
   }
   double speck = 0, total = 0;
-  for (int k = 1; k < n; ++k) {
-    const double area = stats.at<int>(k, cv::CC_STAT_AREA), width = 2.0 * radius[k];
-    total += area;
-    if (area <= 2 * width * width) speck += area;
+  for (size_t i = 0; i < parent.size(); ++i) {
+    if (parent[i] != static_cast<int>(i)) continue;
+    const double width = 2.0 * radius[i];
+    total += area[i];
+    if (area[i] <= 2 * width * width) speck += area[i];
   }
   return total > 0 ? speck / total : 0;
 }
