@@ -126,8 +126,15 @@ cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
 
 // Bilinear sample of a CV_32F image at (x, y) in pixel-centre coordinates (0 outside).
 float bilinear(const cv::Mat& m, float x, float y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  int x0 = static_cast<int>(x), y0 = static_cast<int>(y);  // floor, without a call
+  x0 -= x0 > x;
+  y0 -= y0 > y;
   const float fx = x - x0, fy = y - y0;
+  if (x0 >= 0 && y0 >= 0 && x0 + 1 < m.cols && y0 + 1 < m.rows) {
+    const float* r0 = m.ptr<float>(y0) + x0;
+    const float* r1 = m.ptr<float>(y0 + 1) + x0;
+    return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+  }
   auto at = [&](int yy, int xx) { return (xx < 0 || yy < 0 || xx >= m.cols || yy >= m.rows) ? 0.f : m.at<float>(yy, xx); };
   return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) + fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
 }
