@@ -401,7 +401,10 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
   std::vector<size_t> start(top + 2, 0);
   for (const auto& k : keyed) ++start[(k.first >> 32) + 1];
   for (size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
-  std::vector<std::pair<uint64_t, uint32_t>> out(keyed.size());
+  std::vector<std::pair<uint64_t, uint32_t>> out;
+  out.reserve(keyed.size());
+  advise_huge_pages(out.data(), keyed.size() * sizeof(out[0]));
+  out.resize(keyed.size());
   std::vector<size_t> next(start.begin(), start.end() - 1);
   for (const auto& k : keyed) out[next[k.first >> 32]++] = k;
   for (size_t r = 0; r + 1 < start.size(); ++r) std::sort(out.begin() + start[r], out.begin() + start[r + 1]);
@@ -412,14 +415,17 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
 // their total mass and mass-weighted width: contraction piles a stroke's pixels onto its ridge,
 // and the engine's work grows with the number of distinct points. Cells in row-major order.
 void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(pts.size());
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  keyed.reserve(pts.size());
+  advise_huge_pages(keyed.data(), pts.size() * sizeof(keyed[0]));
   for (size_t i = 0; i < pts.size(); ++i) {
     const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
-    keyed[i] = {(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)};
+    keyed.push_back({(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)});
   }
   sort_by_cell(keyed);
   std::vector<WeightedPoint> merged;
   merged.reserve(pts.size() / 2);
+  advise_huge_pages(merged.data(), pts.size() / 2 * sizeof(WeightedPoint));
   for (size_t i = 0; i < keyed.size();) {
     double m = 0, mx = 0, my = 0, mw = 0;
     size_t j = i;
