@@ -39,13 +39,14 @@ set(OTVEC_WARNINGS -Wall -Wextra)
 
 add_library(otvec
   src/io/point_set.cpp
+  src/memory/huge_pages.cpp
   src/transport/transport_cost.cpp
   src/transport/triangulation.cpp
   src/transport/engine.cpp
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
-  src/raster/huge_pages.cpp
+  src/raster/image_allocator.cpp
   src/raster/image_header.cpp
   src/export/polylines.cpp
   src/export/page.cpp

@@ -1,7 +1,8 @@
 // The raster front end: image -> mass-weighted points (thesis Ch. 4), with OpenCV.
 #include "otvec/errors.h"
 #include "otvec/raster.h"
-#include "huge_pages.h"
+#include "image_allocator.h"
+#include "memory/huge_pages.h"
 #include "image_header.h"
 
 #include <opencv2/core.hpp>
@@ -673,6 +674,8 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     out.mask.width = ink.cols;
     out.mask.height = ink.rows;
     out.mask.unit = unit_len;
+    out.mask.ink.reserve(static_cast<size_t>(ink.cols) * ink.rows);
+    advise_huge_pages(out.mask.ink.data(), static_cast<size_t>(ink.cols) * ink.rows);
     out.mask.ink.resize(static_cast<size_t>(ink.cols) * ink.rows);
     for (int y = 0; y < ink.rows; ++y) {
       const uint8_t* k = ink.ptr<uint8_t>(y);

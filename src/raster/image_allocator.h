@@ -8,7 +8,4 @@ namespace otvec {
 //! Makes OpenCV put buffers of 4 MB and more on huge pages, from now on (once per process).
 void use_huge_pages_for_images();
 
-//! Advises the kernel to back the untouched memory [p, p + bytes) with huge pages (a hint).
-void advise_huge_pages(void* p, size_t bytes);
-
 } // namespace otvec

@@ -2,7 +2,7 @@
 // touches about half a gigabyte of float and label maps once each; in 4 KB pages that is some
 // 120,000 page faults (measured: a third of the load step on this machine's virtualized kernel),
 // in 2 MB pages a few hundred. Small buffers stay with OpenCV's own allocator.
-#include "huge_pages.h"
+#include "image_allocator.h"
 
 #include <opencv2/core.hpp>
 
@@ -56,18 +56,6 @@ private:
 };
 
 } // namespace
-
-void advise_huge_pages(void* p, size_t bytes) {
-#if defined(MADV_HUGEPAGE)
-  // The whole huge pages inside the range (madvise wants a page-aligned start).
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) / kHuge * kHuge;
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) / kHuge * kHuge;
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 void use_huge_pages_for_images() {
   static std::once_flag once;

@@ -1,0 +1,13 @@
+#pragma once
+// Large arrays on transparent huge pages: on this project's virtualized machines a 4 KB page
+// fault costs some microseconds, so an array of tens of megabytes touched once pays more for
+// its faults than for its use.
+
+#include <cstddef>
+
+namespace otvec {
+
+//! Advises the kernel to back the untouched memory [p, p + bytes) with huge pages (a hint).
+void advise_huge_pages(void* p, size_t bytes);
+
+} // namespace otvec
