@@ -481,6 +481,56 @@ TEST(Tidy, DoubledStrokesBecomeOneLoopsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
+TEST(Tidy, ChainAcrossThePageBesideAStrokeGoesInkedLoopsStay) {
+  // Between two junctions on a stroke 5 wide (ink |y| <= 3), a chain strung through specks 14 px
+  // below it (ink only at the specks) goes; the same loop drawn in ink stays, and so does the
+  // chain when where the ink lies is not known.
+  auto make = [](Builder& b) {
+    const int l = b.vertex(0, 0), r = b.vertex(40, 0), lt = b.vertex(-20, 0), rt = b.vertex(60, 0);
+    b.edge(lt, l, 5, 5);
+    b.edge(l, r, 5, 5);
+    b.edge(r, rt, 5, 5);
+    const int s1 = b.vertex(10, 14), s2 = b.vertex(30, 14);
+    b.edge(l, s1, 2, 0.5);
+    b.edge(s1, s2, 2, 0.5);
+    b.edge(s2, r, 2, 0.5);
+  };
+  auto specks = [](double x, double y) {
+    return std::abs(y) <= 3 || std::hypot(x - 10, y - 14) <= 2 || std::hypot(x - 30, y - 14) <= 2;
+  };
+  auto drawn = [](double x, double y) {
+    if (std::abs(y) <= 3) return true;
+    // The chain's own three segments, 2 wide.
+    const double d1 = std::abs(14 * x - 10 * y) / std::hypot(14.0, 10.0), d3 = std::abs(14 * (x - 40) + 10 * y) / std::hypot(14.0, 10.0);
+    return (x >= 0 && x <= 10 && d1 <= 1.5) || (x >= 10 && x <= 30 && std::abs(y - 14) <= 1.5) || (x >= 30 && x <= 40 && d3 <= 1.5);
+  };
+  TidyOptions o;
+  o.straighten = 0;
+  o.merge = 0;
+  o.snap = 0;
+  o.speck = 0;
+  o.curve_offset = 0;
+  auto chain_left = [](const Reconstruction& r) {
+    for (const ResultEdge& e : r.edges)
+      if (r.vertices[e.a].y > 10 || r.vertices[e.b].y > 10) return true;
+    return false;
+  };
+  Builder a;
+  make(a);
+  const double mass = mass_of(a.r);
+  EXPECT_EQ(tidy_structure(a.r, o, {}, specks).undoubled, 1u);
+  EXPECT_FALSE(chain_left(a.r));
+  EXPECT_NEAR(mass_of(a.r), mass, 1e-9 * mass);
+  Builder b;
+  make(b);
+  EXPECT_EQ(tidy_structure(b.r, o, {}, drawn).undoubled, 0u);
+  EXPECT_TRUE(chain_left(b.r));
+  Builder c;
+  make(c);
+  EXPECT_EQ(tidy_structure(c.r, o).undoubled, 0u);
+  EXPECT_TRUE(chain_left(c.r));
+}
+
 TEST(Tidy, StrayPathBesideAStrokeGoesParallelStrokesStay) {
   // A separate path 2-2.5 px beside a stroke 4 wide (an overdraw found apart from it) goes, its
   // ink to the stroke; a path 10 px away (a hatch line) and a stroke's continuation past a gap stay.

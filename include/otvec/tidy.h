@@ -22,7 +22,7 @@ struct TidyOptions {
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
-  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along (0: off)
+  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   bool fork = true;        //!< given the ink: an acute fork's junction moves to where its arms' courses meet (false: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)

@@ -46,6 +46,10 @@ bool overlap(const KSegment& s, const KSegment& t) {
 
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+// Of two chains between the same junctions, one with less than this share of its length on ink
+// goes when the other has at least kInkChainInk of its own.
+constexpr double kPageChainInk = 0.5, kInkChainInk = 0.9;
+
 // The point of segment (a, b) nearest to p, and its parameter in [0, 1].
 std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
   const double ux = b.x - a.x, uy = b.y - a.y, len2 = ux * ux + uy * uy;
@@ -359,6 +363,21 @@ private:
     edge(e).a = edge(e).b = -1;
   }
 
+  // The share of a polyline's length (sampled every half unit) that lies on ink.
+  double ink_share(const std::vector<Vec2>& points) const {
+    size_t on = 0, all = 0;
+    for (size_t k = 0; k + 1 < points.size(); ++k) {
+      const Vec2 p = points[k], q = points[k + 1];
+      const int n = std::max(1, static_cast<int>(std::ceil(2 * dist(p, q))));
+      for (int i = 0; i < n; ++i) {
+        const double t = static_cast<double>(i) / n;
+        on += on_ink_(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)) ? 1 : 0;
+        ++all;
+      }
+    }
+    return all ? static_cast<double>(on) / static_cast<double>(all) : 1.0;
+  }
+
   // Does segment (p, q) run over ink all the way (sampled every half unit)? False when where the
   // ink lies is not known.
   bool over_ink(Vec2 p, Vec2 q) const {
@@ -638,8 +657,11 @@ size_t Graph::trim_hooks() {
 // stroke's width of each other along their whole length (a stroke split around a speck of paper
 // or a noisy stretch), the one with less ink goes, its ink going to a junction; likewise of two
 // branches from one junction to two ends, the lighter if it lies all along within the width of
-// the other (a stroke's end drawn twice, or a short branch beside it). Repeated while it finds
-// some, since junctions left with two edges join chains.
+// the other (a stroke's end drawn twice, or a short branch beside it). Given the ink, two chains
+// between the same junctions that lie farther apart still double each other when one runs
+// across the page (under half its length on ink: specks strung together beside a stroke) and
+// the other along the ink (nine tenths or more): the first goes. Repeated while it finds some,
+// since junctions left with two edges join chains.
 size_t Graph::undouble() {
   struct Chain {
     int a, b;
@@ -718,7 +740,18 @@ size_t Graph::undouble() {
         if (x.edges.empty() || y.edges.empty()) continue;
         if (degree(x.a) < 3 || degree(x.b) < 3) continue;
         const double w = o_.undouble * std::max(x.width, y.width);
-        if (reach(x.points, y.points) > w || reach(y.points, x.points) > w) continue;
+        if (reach(x.points, y.points) > w || reach(y.points, x.points) > w) {
+          // Farther apart: a chain across the page beside one along the ink (specks strung
+          // together next to a stroke) doubles it all the same.
+          if (!on_ink_) continue;
+          const double sx = ink_share(x.points), sy = ink_share(y.points);
+          Chain& gone = sx < sy ? x : y;
+          if (std::min(sx, sy) >= kPageChainInk || std::max(sx, sy) < kInkChainInk) continue;
+          remove(gone, -1);
+          ++done;
+          again = true;
+          continue;
+        }
         Chain& gone = x.mass < y.mass ? x : y;
         remove(gone, -1);
         ++done;
