@@ -10,4 +10,11 @@ namespace otvec {
 //! Advises the kernel to back the untouched memory [p, p + bytes) with huge pages (a hint).
 void advise_huge_pages(void* p, size_t bytes);
 
+//! Reserves room for n elements in a vector and advises huge pages for it (before it is touched).
+template <class Vector>
+void reserve_on_huge_pages(Vector& v, size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(typename Vector::value_type));
+}
+
 } // namespace otvec

@@ -403,8 +403,7 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
   for (const auto& k : keyed) ++start[(k.first >> 32) + 1];
   for (size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
   std::vector<std::pair<uint64_t, uint32_t>> out;
-  out.reserve(keyed.size());
-  advise_huge_pages(out.data(), keyed.size() * sizeof(out[0]));
+  reserve_on_huge_pages(out, keyed.size());
   out.resize(keyed.size());
   std::vector<size_t> next(start.begin(), start.end() - 1);
   for (const auto& k : keyed) out[next[k.first >> 32]++] = k;
@@ -417,16 +416,14 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
 // and the engine's work grows with the number of distinct points. Cells in row-major order.
 void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
-  keyed.reserve(pts.size());
-  advise_huge_pages(keyed.data(), pts.size() * sizeof(keyed[0]));
+  reserve_on_huge_pages(keyed, pts.size());
   for (size_t i = 0; i < pts.size(); ++i) {
     const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
     keyed.push_back({(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)});
   }
   sort_by_cell(keyed);
   std::vector<WeightedPoint> merged;
-  merged.reserve(pts.size() / 2);
-  advise_huge_pages(merged.data(), pts.size() / 2 * sizeof(WeightedPoint));
+  reserve_on_huge_pages(merged, pts.size() / 2);
   for (size_t i = 0; i < keyed.size();) {
     double m = 0, mx = 0, my = 0, mw = 0;
     size_t j = i;
@@ -654,8 +651,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   std::vector<WeightedPoint>& pts = out.points.points;
   size_t count = 0;
   for_each_mass([&](int, int, double m) { count += m > 0 && m >= threshold; });
-  pts.reserve(count);
-  advise_huge_pages(pts.data(), count * sizeof(WeightedPoint));
+  reserve_on_huge_pages(pts, count);
   cv::Mat kept;
   if (opt.stroke_widths || opt.contract) kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
   for_each_mass([&](int x, int y, double m) {
@@ -674,8 +670,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     out.mask.width = ink.cols;
     out.mask.height = ink.rows;
     out.mask.unit = unit_len;
-    out.mask.ink.reserve(static_cast<size_t>(ink.cols) * ink.rows);
-    advise_huge_pages(out.mask.ink.data(), static_cast<size_t>(ink.cols) * ink.rows);
+    reserve_on_huge_pages(out.mask.ink, static_cast<size_t>(ink.cols) * ink.rows);
     out.mask.ink.resize(static_cast<size_t>(ink.cols) * ink.rows);
     for (int y = 0; y < ink.rows; ++y) {
       const uint8_t* k = ink.ptr<uint8_t>(y);

@@ -740,20 +740,17 @@ size_t Graph::undouble() {
         if (x.edges.empty() || y.edges.empty()) continue;
         if (degree(x.a) < 3 || degree(x.b) < 3) continue;
         const double w = o_.undouble * std::max(x.width, y.width);
-        if (reach(x.points, y.points) > w || reach(y.points, x.points) > w) {
+        Chain* gone = nullptr;
+        if (reach(x.points, y.points) <= w && reach(y.points, x.points) <= w) {
+          gone = x.mass < y.mass ? &x : &y;
+        } else if (on_ink_) {
           // Farther apart: a chain across the page beside one along the ink (specks strung
           // together next to a stroke) doubles it all the same.
-          if (!on_ink_) continue;
           const double sx = ink_share(x.points), sy = ink_share(y.points);
-          Chain& gone = sx < sy ? x : y;
-          if (std::min(sx, sy) >= kPageChainInk || std::max(sx, sy) < kInkChainInk) continue;
-          remove(gone, -1);
-          ++done;
-          again = true;
-          continue;
+          if (std::min(sx, sy) < kPageChainInk && std::max(sx, sy) >= kInkChainInk) gone = sx < sy ? &x : &y;
         }
-        Chain& gone = x.mass < y.mass ? x : y;
-        remove(gone, -1);
+        if (!gone) continue;
+        remove(*gone, -1);
         ++done;
         again = true;
       }

@@ -39,7 +39,7 @@
 #endif
 
 namespace otvec::detail {
-using otvec::advise_huge_pages;
+using otvec::reserve_on_huge_pages;
 
 namespace {
 
@@ -119,8 +119,7 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return points[a].x < points[b].x || (points[a].x == points[b].x && points[a].y < points[b].y);
   });
-  samples_.reserve(points.size());
-  advise_huge_pages(samples_.data(), (points.size()) * sizeof(samples_[0]));
+  reserve_on_huge_pages(samples_, points.size());
   for (int i : order) {
     const WeightedPoint& p = points[i];
     const double wm = std::isfinite(p.width) && p.width > 0 ? p.width * p.mass : 0;
@@ -143,8 +142,7 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
     CGAL::hilbert_sort(idx.begin(), idx.end(), Traits(CGAL::make_property_map(where)), CGAL::Hilbert_sort_median_policy());
     std::vector<Sample> sorted;
-    sorted.reserve(samples_.size());
-  advise_huge_pages(sorted.data(), (samples_.size()) * sizeof(sorted[0]));
+    reserve_on_huge_pages(sorted, samples_.size());
     for (std::size_t i : idx) sorted.push_back(samples_[i]);
     samples_.swap(sorted);
   }
@@ -183,8 +181,7 @@ void Engine::lay_out_samples(const std::vector<int>& record_of) {
   int first = 0;
   for (EdgeRecord& rec : records_) { rec.first = first; first += rec.count; rec.count = 0; }
   std::vector<Sample> laid;
-  laid.reserve(3 * distinct_ + 1024);  // a commit adds at most distinct_ before compaction
-  advise_huge_pages(laid.data(), (3 * distinct_ + 1024) * sizeof(laid[0]));
+  reserve_on_huge_pages(laid, 3 * distinct_ + 1024);  // a commit adds at most distinct_ before compaction
   laid.resize(samples_.size());
   for (size_t s = samples_.size(); s-- > 0;) {
     EdgeRecord& rec = records_[record_of[s]];
@@ -198,9 +195,7 @@ void Engine::lay_out_samples(const std::vector<int>& record_of) {
 void Engine::compact_samples() {
   std::vector<Sample>& laid = spare_samples_;  // the pool before last, its pages still mapped
   laid.clear();
-  laid.reserve(3 * distinct_ + 1024);
-
-  advise_huge_pages(laid.data(), (3 * distinct_ + 1024) * sizeof(laid[0]));
+  reserve_on_huge_pages(laid, 3 * distinct_ + 1024);
   for (EdgeRecord& rec : records_) {
     if (!rec.used || rec.count == 0) continue;
     const int first = static_cast<int>(laid.size());
@@ -322,8 +317,7 @@ void Engine::build_initial_triangulation() {
   // faces (CGAL's edge iterator picks each edge's face by comparing addresses, which would make
   // the numbering, and with it sums over records, differ from run to run).
   records_.clear();
-  records_.reserve(3 * nv);
-  advise_huge_pages(records_.data(), (3 * nv) * sizeof(records_[0]));
+  reserve_on_huge_pages(records_, 3 * nv);
   for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info() = {-1, -1, -1};
   for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) {
     for (int i = 0; i < 3; ++i) {
