@@ -7,6 +7,9 @@
 
 namespace otvec {
 
+//! The size of a transparent huge page on x86-64 Linux.
+constexpr size_t kHugePage = size_t{2} << 20;
+
 //! Advises the kernel to back the untouched memory [p, p + bytes) with huge pages (a hint).
 void advise_huge_pages(void* p, size_t bytes);
 

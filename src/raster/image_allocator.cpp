@@ -3,20 +3,16 @@
 // 120,000 page faults (measured: a third of the load step on this machine's virtualized kernel),
 // in 2 MB pages a few hundred. Small buffers stay with OpenCV's own allocator.
 #include "image_allocator.h"
+#include "memory/huge_pages.h"
 
 #include <opencv2/core.hpp>
 
-#include <cstdint>
 #include <cstdlib>
 #include <mutex>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace otvec {
 namespace {
 
-constexpr size_t kHuge = size_t{2} << 20;   // a transparent huge page
 constexpr size_t kLarge = size_t{4} << 20;  // buffers from this size go on huge pages
 
 class HugePageAllocator final : public cv::MatAllocator {
@@ -32,12 +28,10 @@ public:
       total *= sizes[i];
     }
     if (data0 || total < kLarge) return std_->allocate(dims, sizes, type, data0, step, flags, usage);
-    const size_t rounded = (total + kHuge - 1) / kHuge * kHuge;
-    void* data = std::aligned_alloc(kHuge, rounded);
+    const size_t rounded = (total + kHugePage - 1) / kHugePage * kHugePage;
+    void* data = std::aligned_alloc(kHugePage, rounded);
     if (!data) return std_->allocate(dims, sizes, type, data0, step, flags, usage);
-#if defined(MADV_HUGEPAGE)
-    madvise(data, rounded, MADV_HUGEPAGE);  // advice only: without huge pages it still works
-#endif
+    advise_huge_pages(data, rounded);  // advice only: without huge pages it still works
     cv::UMatData* u = new cv::UMatData(this);
     u->data = u->origdata = static_cast<uchar*>(data);
     u->size = total;

@@ -1,8 +1,6 @@
 #pragma once
 // OpenCV's large buffers on transparent huge pages (fewer page faults on big images).
 
-#include <cstddef>
-
 namespace otvec {
 
 //! Makes OpenCV put buffers of 4 MB and more on huge pages, from now on (once per process).
