@@ -459,33 +459,33 @@ double speck_fraction(const cv::Mat& kept, const cv::Mat& dist) {
     area[a] += area[b];
     radius[a] = std::max(radius[a], radius[b]);
   };
+  // A row's runs are numbered on from the row before: run i of a row is `first + i`.
   std::vector<Run> above, here;
-  std::vector<int> above_id, here_id;
+  int above_first = 0;
   for (int y = 0; y < kept.rows; ++y) {
     const uint8_t* k = kept.ptr<uint8_t>(y);
     const float* d = dist.ptr<float>(y);
+    const int here_first = static_cast<int>(parent.size());
     here.clear();
-    here_id.clear();
     for (int x = 0; x < kept.cols;) {
       if (!k[x]) { ++x; continue; }
       const int x0 = x;
       float r = 0;
       for (; x < kept.cols && k[x]; ++x) r = std::max(r, d[x]);
-      const int id = static_cast<int>(parent.size());
-      parent.push_back(id);
+      parent.push_back(static_cast<int>(parent.size()));
       area.push_back(x - x0);
       radius.push_back(r);
       here.push_back({x0, x});
-      here_id.push_back(id);
     }
     // Runs of both rows in order of x: each touches those above it whose span reaches within one pixel.
     size_t j = 0;
     for (size_t i = 0; i < here.size(); ++i) {
       while (j < above.size() && above[j].x1 < here[i].x0) ++j;  // ends left of this run's reach
-      for (size_t m = j; m < above.size() && above[m].x0 <= here[i].x1; ++m) join(here_id[i], above_id[m]);
+      for (size_t m = j; m < above.size() && above[m].x0 <= here[i].x1; ++m)
+        join(here_first + static_cast<int>(i), above_first + static_cast<int>(m));
     }
     above.swap(here);
-    above_id.swap(here_id);
+    above_first = here_first;
   }
   double speck = 0, total = 0;
   for (size_t i = 0; i < parent.size(); ++i) {
