@@ -349,13 +349,14 @@ TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
 }
 
 // Simulations run on several threads, and the result is the same for any thread count, in both
-// queues and with a tolerance.
+// queues and with a tolerance, a round at a time or by batches of rounds.
 TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
   auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 6000);
   add_noise(points, 0.2, 13);
-  for (int mode = 0; mode < 2; ++mode) {
+  for (int mode = 0; mode < 3; ++mode) {
     ReconstructOptions o = target(mode == 0 ? 40 : 0, 7);
-    if (mode == 1) o.tolerance = 0.25;
+    if (mode >= 1) o.tolerance = 0.25;
+    o.batch_rounds = mode == 2 ? 8 : 1;
     std::vector<ReconstructResult> runs;
     for (unsigned t : {1u, 2u, 3u}) {
       o.threads = t;
@@ -365,6 +366,30 @@ TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
       expect_same_result(runs[0].result, runs[k].result);
       EXPECT_EQ(runs[0].stats.simulations, runs[k].stats.simulations);
     }
+  }
+}
+
+// Multiple-choice rounds by tolerance picked and simulated a batch at a time (the candidates of a
+// round whose star changed meanwhile simulated again) keep the triangulation valid and the mass,
+// and recover a noise-free polygon: its corners and nothing else.
+TEST(Reconstruct, BatchesOfRoundsRecoverANoiseFreePolygon) {
+  const std::vector<Vec2> corners = star_corners(6, 10, 5, {0, 0});
+  const auto points = sample_polyline(corners, true, 3000);
+  for (uint64_t seed : {1, 2, 3}) {
+    ReconstructOptions o = target(0, seed);
+    o.tolerance = 0.25;
+    o.batch_rounds = 8;
+    o.validate = seed == 1;
+    const ReconstructResult r = reconstruct(points, o);
+    SCOPED_TRACE(seed);
+    EXPECT_NEAR(result_mass(r.result), 3000, 1e-9 * 3000);
+    ASSERT_EQ(r.result.vertices.size(), corners.size());
+    for (const Vec2& v : r.result.vertices) {
+      double d = 1e300;
+      for (const Vec2& c : corners) d = std::min(d, std::hypot(v.x - c.x, v.y - c.y));
+      EXPECT_LT(d, 0.05) << v.x << " " << v.y;
+    }
+    EXPECT_LT(r.result.cost, 1.0);
   }
 }
 

@@ -28,6 +28,10 @@ struct ReconstructOptions {
   std::vector<size_t> levels;      //!< extra vertex counts at which to keep a result (fine to coarse)
   size_t sample_size = 10;         //!< multiple-choice sample (Sec. 3.6.2); 0: exhaustive queue throughout
   bool lazy_updates = true;        //!< exhaustive queue: evaluate changed vertices again when they reach the top
+  //! Multiple choice by tolerance: rounds whose candidates are picked and simulated at once (on
+  //! all threads; the result does not depend on the count). 0: automatic, that is 8 on inputs
+  //! of more than 200,000 distinct points, else 1 (a round at a time).
+  size_t batch_rounds = 0;
   size_t relocation_steps = 100;   //!< relocate vertices during the last this-many collapses (Sec. 3.6.3)
   bool relocate_every_step = false;//!< relocate after every collapse
   size_t final_relocation_rounds = 5; //!< rounds of relocation of every vertex once simplification ends

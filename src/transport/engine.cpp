@@ -14,7 +14,10 @@
 // edge of the old star are reassigned to their nearest edge of the new triangles, and the change
 // of cost is delta = (new cost of those edges) - (old cost of the star's edges). To a vertex
 // target, candidates are first bounded (their points assigned, no edge planned) and planned in
-// the order of their bounds until no bound is below the best delta found.
+// the order of their bounds until no bound is below the best delta found. By tolerance, on large
+// inputs, the multiple-choice rounds are picked and simulated several at a time on all threads
+// (a round's candidates whose star changed meanwhile simulated again), and the exhaustive
+// queue's vertices that lost every possible collapse are evaluated again all at once.
 #include "transport/engine.h"
 #include "memory/huge_pages.h"
 
@@ -60,6 +63,11 @@ constexpr double kComponentShare = 0.02;
 // least kParallelMinPoints (below, a thread's wake-up costs more than the work it takes over).
 constexpr double kParallelStarPoints = 32;
 constexpr size_t kParallelMinPoints = 5000;
+// Multiple choice by tolerance goes by batches of this many rounds on inputs of more than
+// kBatchMinPoints distinct points (on smaller ones, one thread keeps up and a batch would only
+// change the random picks).
+constexpr size_t kBatchRounds = 8;
+constexpr size_t kBatchMinPoints = 200000;
 
 // Squared distance from (px, py) to the segment (a, b).
 double segment_distance2(double px, double py, const Point& a, const Point& b) {
@@ -1079,6 +1087,73 @@ bool Engine::relocate(int v) {
 
 // --- Queues (Sec. 3.3 and 3.6.2) ---------------------------------------------------------------
 
+// A random number below n from a splitmix64 stream (state advanced).
+static size_t random_below(uint64_t& state, size_t n) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<size_t>((static_cast<unsigned __int128>(z) * n) >> 64);
+}
+
+// As pick_random, from the random stream `state` and into w: callable from any thread.
+bool Engine::pick_random(Workspace& w, uint64_t& state, int& src, int& dst, int& ring_index) const {
+  if (dense_.empty()) return false;
+  for (int tries = 0; tries < 8; ++tries) {
+    src = dense_[random_below(state, dense_.size())];
+    collect_star(vh_[src], w.star);
+    ring_index = static_cast<int>(random_below(state, w.star.ring.size()));
+    dst = w.star.ring[ring_index]->info();
+    if (!is_pin(dst)) return true;
+  }
+  return false;
+}
+
+// Picks and simulates the candidates of the next batch_rounds multiple-choice rounds at once, on
+// all threads, against the triangulation as it stands: each candidate has its own random stream
+// (drawn from rng_ in order), so the picks do not depend on the thread count.
+void Engine::simulate_batch() {
+  const size_t k = opt_.sample_size;
+  batch_rounds_ = std::max<size_t>(1, opt_.batch_rounds);
+  batch_next_ = 0;
+  batch_epoch_ = epoch_;
+  const size_t n = batch_rounds_ * k;
+  batch_candidates_.assign(n, Candidate{-1, -1, -1, 0, false});
+  batch_seeds_.resize(n);
+  for (uint64_t& s : batch_seeds_) s = rng_();
+  parallel_.run(static_cast<int>(n), [&](int i, int t) {
+    Candidate& c = batch_candidates_[i];
+    uint64_t state = batch_seeds_[i];
+    if (!pick_random(ws_[t], state, c.src, c.dst, c.ring_index)) {
+      c.src = -1;
+      return;
+    }
+    if (known_to_fail(c.src, c.ring_index)) c.pruned = true;  // (here: known to fail)
+    else c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+  });
+  for (const Candidate& c : batch_candidates_) {
+    if (c.src < 0) continue;
+    if (c.pruned) ++stats_.known_failures;
+    else if (!c.ok) remember_failure(c.src, c.ring_index);
+  }
+}
+
+// The best candidate of the batch's next round: those whose star changed since the batch was
+// simulated are simulated again first, so the choice is the one their own round would make.
+bool Engine::best_of_batch_round(int& src, int& dst) {
+  const size_t k = opt_.sample_size;
+  double best = kInf;
+  src = dst = -1;
+  for (size_t i = batch_next_ * k; i < (batch_next_ + 1) * k; ++i) {
+    Candidate& c = batch_candidates_[i];
+    if (c.src < 0 || !alive_[c.src] || !alive_[c.dst]) continue;
+    if (changed_at_[c.src] > batch_epoch_) c.ok = simulate_collapse(ws_[0], c.src, c.dst, c.delta);
+    if (c.ok && c.delta < best) { best = c.delta; src = c.src; dst = c.dst; }
+  }
+  ++batch_next_;
+  return src >= 0;
+}
+
 // A random half-edge from an alive vertex to a neighbour that is not a pin.
 bool Engine::pick_random(int& src, int& dst, int& ring_index) {
   if (dense_.empty()) return false;
@@ -1102,8 +1177,57 @@ bool Engine::pick_random(int& src, int& dst, int& ring_index) {
 void Engine::touch(int v) {
   if (!opt_.lazy_updates) return update_vertex(v);
   if (is_pin(v) || !alive_[v]) return;
-  if (!heap_.contains(v)) heap_.set(v, -kInf);
+  if (!heap_.contains(v)) {
+    heap_.set(v, -kInf);
+    if (by_tolerance_) fresh_.push_back(v);
+  }
   dirty_[v] = 1;
+}
+
+// The best collapse out of v (its target, -1 when none is possible) and its delta, simulated
+// on w alone: callable from any thread, each vertex on one (its failures are its own).
+int Engine::best_collapse(Workspace& w, int v, double& delta) {
+  collect_star(vh_[v], w.star);
+  w.ring_ids.clear();
+  for (VertexHandle u : w.star.ring) w.ring_ids.push_back(u->info());
+  delta = kInf;
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(w.ring_ids.size()); ++i) {
+    const int u = w.ring_ids[i];
+    if (is_pin(u)) continue;
+    if (known_to_fail(v, i)) {
+      ++w.known_failures;
+      continue;
+    }
+    double d;
+    if (!simulate_collapse(w, v, u, d)) remember_failure(v, i);
+    else if (d < delta) { delta = d; best = u; }
+  }
+  return best;
+}
+
+// Evaluates the vertices of fresh_ at once, on all threads, as update_vertex would one by one
+// when each reached the top of the queue (they all would before the next collapse; the queue's
+// order of equal keys is by id, so the order of evaluation does not matter).
+void Engine::update_fresh() {
+  fresh_best_.resize(fresh_.size());
+  parallel_.run(static_cast<int>(fresh_.size()), [&](int i, int t) {
+    const int v = fresh_[i];
+    fresh_best_[i].target = is_pin(v) || !alive_[v] || !dirty_[v] ? -2 : best_collapse(ws_[t], v, fresh_best_[i].delta);
+  });
+  for (size_t i = 0; i < fresh_.size(); ++i) {
+    const int v = fresh_[i];
+    const Evaluation& e = fresh_best_[i];
+    if (e.target == -2) continue;
+    dirty_[v] = 0;
+    if (e.target < 0) {
+      heap_.remove(v);
+    } else {
+      best_target_[v] = e.target;
+      heap_.set(v, e.delta);
+    }
+  }
+  fresh_.clear();
 }
 
 void Engine::update_vertex(int v) {
@@ -1159,7 +1283,13 @@ void Engine::switch_to_exhaustive() {
   exhaustive_since_ = Clock::now();
   stats_.exhaustive_from = dense_.size();
   heap_.resize(vh_.size());
-  for (int v : std::vector<int>(dense_)) update_vertex(v);
+  if (!by_tolerance_) {
+    for (int v : std::vector<int>(dense_)) update_vertex(v);
+    return;
+  }
+  fresh_.assign(dense_.begin(), dense_.end());
+  for (int v : fresh_) dirty_[v] = 1;
+  update_fresh();
 }
 
 bool Engine::relocation_active() const {
@@ -1173,6 +1303,7 @@ bool Engine::relocation_active() const {
 
 ReconstructResult Engine::run() {
   ReconstructResult out;
+  by_tolerance_ = opt_.tolerance > 0 || opt_.tangential_tolerance > 0;
   auto t0 = Clock::now();
   build_initial_triangulation();
   stats_.seconds_triangulate = seconds_since(t0);
@@ -1205,9 +1336,21 @@ ReconstructResult Engine::run() {
   double success_rate = 1;
   size_t next_report = 0;
   std::vector<int> ring_ids, todo;
+  // Multiple choice by tolerance goes by batches of rounds (simulate_batch); to a vertex target,
+  // a round at a time, its candidates bounded first.
+  if (opt_.batch_rounds == 0) opt_.batch_rounds = distinct_ > kBatchMinPoints ? kBatchRounds : 1;
+  const bool batched = opt_.batch_rounds > 1 && opt_.sample_size > 0 && by_tolerance_;
   while (dense_.size() > stop_at) {
     int src = -1, dst = -1;
-    if (!exhaustive_) {
+    if (!exhaustive_ && batched) {
+      if (batch_next_ >= batch_rounds_) simulate_batch();
+      if (!best_of_batch_round(src, dst)) {
+        success_rate *= 1 - kRateWindow;
+        if (success_rate < kMinSuccessRate) switch_to_exhaustive();
+        continue;
+      }
+      success_rate = (1 - kRateWindow) * success_rate + kRateWindow;
+    } else if (!exhaustive_) {
       candidates_.clear();
       for (size_t s = 0; s < opt_.sample_size; ++s) {
         int u, w, i;
@@ -1226,6 +1369,7 @@ ReconstructResult Engine::run() {
     } else {
       // Lazy updates: a vertex whose neighbourhood changed is evaluated again only when it
       // reaches the top (its old key standing in meanwhile).
+      if (!fresh_.empty()) update_fresh();
       while (!heap_.empty() && dirty_[heap_.top()]) update_vertex(heap_.top());
       if (heap_.empty()) break;
       src = heap_.top();
@@ -1278,6 +1422,7 @@ ReconstructResult Engine::run() {
     stats_.blocked += w.blocked;
     stats_.tolerance_rejections += w.tolerance_rejections;
     stats_.pruned += w.pruned;
+    stats_.known_failures += w.known_failures;
   };
   for (const Workspace& w : ws_) count(w);
   count(winner_ws_);  // the work areas trade places with it

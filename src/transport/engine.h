@@ -81,7 +81,8 @@ struct Workspace {
   std::vector<Atom1d> atoms;
   struct Blocking { int index; double d; };
   std::vector<Blocking> blocking;
-  size_t simulations = 0, blocked = 0, tolerance_rejections = 0, pruned = 0;  // counters, summed at the end
+  std::vector<int> ring_ids;                 // best_collapse: the ring of the vertex
+  size_t simulations = 0, blocked = 0, tolerance_rejections = 0, pruned = 0, known_failures = 0;  // counters, summed at the end
 };
 
 class Engine {
@@ -126,7 +127,12 @@ private:
 
   // --- queues (Sec. 3.3, 3.6.2)
   bool pick_random(int& src, int& dst, int& ring_index);
+  bool pick_random(Workspace& w, uint64_t& state, int& src, int& dst, int& ring_index) const;
+  void simulate_batch();
+  bool best_of_batch_round(int& src, int& dst);
   void update_vertex(int v);
+  int best_collapse(Workspace& w, int v, double& delta);
+  void update_fresh();
   void touch(int v);
   void collect_affected(int center_or_minus1);
   void switch_to_exhaustive();
@@ -159,8 +165,14 @@ private:
   std::mt19937_64 rng_;
   IndexedHeap heap_;
   std::vector<int> best_target_;
+  // Vertices touched while out of the exhaustive queue (they went in at the top), evaluated all
+  // at once by update_fresh before the next collapse; and what that gives.
+  std::vector<int> fresh_;
+  struct Evaluation { int target; double delta; };
+  std::vector<Evaluation> fresh_best_;
   std::vector<char> dirty_;
   bool exhaustive_ = false;
+  bool by_tolerance_ = false;     // a tolerance is set: rounds go by batches, fresh vertices at once
   std::chrono::steady_clock::time_point exhaustive_since_;
   size_t target_ = 0;
 
@@ -194,6 +206,13 @@ private:
   std::vector<int> by_bound_, batch_;
   std::vector<PendingCollapse> pending_;  // by candidate
   std::vector<Candidate> candidates_;
+  // Multiple-choice rounds by tolerance, picked and simulated kBatchRounds at a time against the
+  // triangulation as it stood (batch_epoch_); a round's candidates whose star changed since are
+  // simulated again when their round comes.
+  std::vector<Candidate> batch_candidates_;
+  std::vector<uint64_t> batch_seeds_;
+  size_t batch_next_ = 0, batch_rounds_ = 0;
+  uint64_t batch_epoch_ = 0;
 
   ReconstructStats stats_;
 };
