@@ -393,17 +393,18 @@ TEST(Reconstruct, BatchesOfRoundsRecoverANoiseFreePolygon) {
   }
 }
 
-// On one thread the chosen collapse is applied from the work area of its simulation: the run is
-// the one that simulates it again, on multiple choice (by target and by tolerance) and with the
-// exhaustive queue, and the triangulation stays valid throughout.
+// The chosen collapse is applied from the work area of its simulation: the run is the one that
+// simulates it again, on multiple choice (by target and by tolerance, on one thread; by batches
+// of rounds, on two) and with the exhaustive queue, and the triangulation stays valid throughout.
 TEST(Reconstruct, ApplyingTheSimulatedCollapseKeepsTheResult) {
   auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 3000);
   add_noise(points, 0.3, 23);
-  for (int mode = 0; mode < 3; ++mode) {
-    ReconstructOptions o = target(mode == 1 ? 0 : 30, 9);
-    if (mode == 1) o.tolerance = 0.3;
+  for (int mode = 0; mode < 4; ++mode) {
+    ReconstructOptions o = target(mode == 1 || mode == 3 ? 0 : 30, 9);
+    if (mode == 1 || mode == 3) o.tolerance = 0.3;
     if (mode == 2) o.sample_size = 0;
-    o.threads = 1;
+    o.threads = mode == 3 ? 2 : 1;
+    o.batch_rounds = mode == 3 ? 8 : 1;
     o.validate = true;
     o.reuse_simulations = true;
     const ReconstructResult on = reconstruct(points, o);

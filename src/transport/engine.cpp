@@ -213,6 +213,7 @@ void Engine::compact_samples() {
   if (laid.size() != distinct_) throw std::logic_error("compact_samples: a sample is on no edge, or on two");
   samples_.swap(laid);
   ++version_;  // the workspaces' collected points name samples by their old places
+  ++compactions_;
 }
 
 // --- Set-up (Sec. 3.2 and 3.6.1) ------------------------------------------------------------
@@ -1121,6 +1122,10 @@ void Engine::simulate_batch() {
   batch_candidates_.assign(n, Candidate{-1, -1, -1, 0, false});
   batch_seeds_.resize(n);
   for (uint64_t& s : batch_seeds_) s = rng_();
+  const size_t T = static_cast<size_t>(parallel_.threads());
+  batch_best_ws_.resize(batch_rounds_ * T);
+  batch_best_.assign(batch_rounds_ * T, -1);
+  batch_compactions_ = compactions_;
   parallel_.run(static_cast<int>(n), [&](int i, int t) {
     Candidate& c = batch_candidates_[i];
     uint64_t state = batch_seeds_[i];
@@ -1128,8 +1133,17 @@ void Engine::simulate_batch() {
       c.src = -1;
       return;
     }
-    if (known_to_fail(c.src, c.ring_index)) c.pruned = true;  // (here: known to fail)
-    else c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+    if (known_to_fail(c.src, c.ring_index)) {
+      c.pruned = true;  // (here: known to fail)
+      return;
+    }
+    c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+    // A thread takes its candidates in increasing order: it keeps the first of its lowest.
+    const size_t slot = (i / k) * T + t;
+    if (!c.ok || !opt_.reuse_simulations) return;
+    if (batch_best_[slot] >= 0 && !(c.delta < batch_candidates_[batch_best_[slot]].delta)) return;
+    std::swap(ws_[t], batch_best_ws_[slot]);
+    batch_best_[slot] = i;
   });
   for (const Candidate& c : batch_candidates_) {
     if (c.src < 0) continue;
@@ -1144,11 +1158,39 @@ bool Engine::best_of_batch_round(int& src, int& dst) {
   const size_t k = opt_.sample_size;
   double best = kInf;
   src = dst = -1;
+  int best_i = -1;
+  bool best_again = false;  // the best was simulated again here, its work area in winner_ws_
   for (size_t i = batch_next_ * k; i < (batch_next_ + 1) * k; ++i) {
     Candidate& c = batch_candidates_[i];
     if (c.src < 0 || !alive_[c.src] || !alive_[c.dst]) continue;
-    if (changed_at_[c.src] > batch_epoch_) c.ok = simulate_collapse(ws_[0], c.src, c.dst, c.delta);
-    if (c.ok && c.delta < best) { best = c.delta; src = c.src; dst = c.dst; }
+    const bool again = changed_at_[c.src] > batch_epoch_;
+    if (again) c.ok = simulate_collapse(ws_[0], c.src, c.dst, c.delta);
+    if (!c.ok || !(c.delta < best)) continue;
+    best = c.delta;
+    src = c.src;
+    dst = c.dst;
+    best_i = static_cast<int>(i);
+    best_again = again;
+    if (again && opt_.reuse_simulations) std::swap(ws_[0], winner_ws_);
+  }
+  // apply_collapse takes the winner's work area when it still stands: simulated again here, or
+  // in the batch with its star unchanged since and the pool not compacted (its samples' places).
+  winner_ready_ = false;
+  if (best_i >= 0 && opt_.reuse_simulations) {
+    if (best_again) {
+      winner_ready_ = true;
+    } else if (compactions_ == batch_compactions_) {
+      const size_t T = static_cast<size_t>(parallel_.threads());
+      for (size_t t = 0; t < T && !winner_ready_; ++t) {
+        const size_t slot = batch_next_ * T + t;
+        if (batch_best_[slot] != best_i) continue;
+        std::swap(winner_ws_, batch_best_ws_[slot]);
+        batch_best_[slot] = -1;
+        winner_ready_ = true;
+      }
+    }
+    winner_src_ = src;
+    winner_dst_ = dst;
   }
   ++batch_next_;
   return src >= 0;
@@ -1425,7 +1467,8 @@ ReconstructResult Engine::run() {
     stats_.known_failures += w.known_failures;
   };
   for (const Workspace& w : ws_) count(w);
-  count(winner_ws_);  // the work areas trade places with it
+  count(winner_ws_);  // the work areas trade places with it and with those of batches
+  for (const Workspace& w : batch_best_ws_) count(w);
   stats_.seconds_simplify = seconds_since(t1);
   if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
 

@@ -213,6 +213,11 @@ private:
   std::vector<uint64_t> batch_seeds_;
   size_t batch_next_ = 0, batch_rounds_ = 0;
   uint64_t batch_epoch_ = 0;
+  // By round and thread, the work area of that thread's best candidate of the round, and which
+  // candidate it is (-1: none), kept for apply_collapse while its star and the pool stand.
+  std::vector<Workspace> batch_best_ws_;
+  std::vector<int> batch_best_;
+  size_t compactions_ = 0, batch_compactions_ = 0;
 
   ReconstructStats stats_;
 };
