@@ -68,6 +68,8 @@ constexpr size_t kParallelMinPoints = 5000;
 // change the random picks).
 constexpr size_t kBatchRounds = 8;
 constexpr size_t kBatchMinPoints = 200000;
+// The final relocation rounds evaluate this many vertices at once (on several threads).
+constexpr size_t kRelocationBlock = 32;
 
 // Squared distance from (px, py) to the segment (a, b).
 double segment_distance2(double px, double py, const Point& a, const Point& b) {
@@ -388,7 +390,7 @@ void Engine::build_initial_triangulation() {
 // --- Costs (Sec. 2.3-2.4) --------------------------------------------------------------------
 
 EdgePlan Engine::plan_edge(Workspace& w, int a, int b, const int* list, int n) {
-  const Point pa = pos(a), pb = pos(b);
+  const Point pa = pos(w, a), pb = pos(w, b);
   const bool a_ok = !is_pin(a), b_ok = !is_pin(b);
   if (static_cast<int>(w.edge_samples.size()) < n) {
     w.edge_samples.resize(2 * n);
@@ -534,7 +536,7 @@ bool Engine::assign_region(Workspace& w) {
       RegionEdge& re = w.region[e];
       const bool pa = is_pin(re.a), pb = is_pin(re.b);
       if ((pa && pb) || (pass == 0) == (pa || pb)) continue;
-      const Point a = pos(re.a), b = pos(re.b);
+      const Point a = pos(w, re.a), b = pos(w, re.b);
       const double ex = b.x() - a.x(), ey = b.y() - a.y(), len2 = ex * ex + ey * ey;
       w.segments.push_back({a.x(), a.y(), ex, ey, len2 > 0 ? 1 / len2 : 0, e});
     }
@@ -1006,8 +1008,7 @@ bool Engine::apply_collapse(int src, int dst) {
 // --- Relocation (Sec. 3.4) ---------------------------------------------------------------------
 
 // v* minimizing the normal cost of v's star under the current assignment (closed form of Sec. 3.4).
-bool Engine::optimal_position(int v, Vec2& out) {
-  const Workspace& w = ws_[0];
+bool Engine::optimal_position(const Workspace& w, int v, Vec2& out) const {
   const Point pv = pos(v);
   double nx = 0, ny = 0, den = 0;
   for (size_t i = 0; i < w.star.faces.size(); ++i) {
@@ -1040,14 +1041,14 @@ bool Engine::optimal_position(int v, Vec2& out) {
   return std::isfinite(out.x) && std::isfinite(out.y);
 }
 
-// Moves v to v* when v* is in the kernel of its ring and the star's cost goes down; reassigns
-// the star's points afterwards (Sec. 3.4).
-bool Engine::relocate(int v) {
+// Whether moving v to v* (or part of the way) lowers its star's cost, v* in the kernel of its
+// ring (Sec. 3.4): then w holds the evaluated star, w.moved = v and w.moved_to where it goes.
+// Leaves the triangulation as it is: callable from any thread.
+bool Engine::evaluate_relocation(Workspace& w, int v) {
   if (is_pin(v) || !alive_[v]) return false;
-  Workspace& w = ws_[0];
   collect_star(vh_[v], w.star);
   Vec2 target;
-  if (!optimal_position(v, target)) return false;
+  if (!optimal_position(w, v, target)) return false;
   const Point old = pos(v);
   const int k = static_cast<int>(w.star.ring.size());
   w.region.clear();
@@ -1061,7 +1062,7 @@ bool Engine::relocate(int v) {
     w.region.push_back({v, w.star.ring[i]->info(), spoke});
     w.region.push_back({w.star.ring[i]->info(), w.star.ring[(i + 1) % k]->info(), ring});
   }
-  w.moved = v;
+  w.moved = -1;
   const double old_cost = collect_points(w, -1);
   // v*, then closer to v when the normal-cost optimum does not lower the whole cost (the
   // tangential part and the reassignment are not in the closed form).
@@ -1072,18 +1073,75 @@ bool Engine::relocate(int v) {
     for (int i = 0; i < k && in_kernel; ++i)
       in_kernel = is_ccw(moved, w.star.ring[i]->point(), w.star.ring[(i + 1) % k]->point());
     if (!in_kernel) continue;
-    vh_[v]->set_point(moved);
+    w.moved = v;
+    w.moved_to = moved;
     bool ok = true;
     const double new_cost = evaluate_region(w, ok);
-    if (ok && new_cost < old_cost) {
-      commit_region(w);
-      collect_affected(v);
-      ++stats_.relocations;
-      return true;
-    }
-    vh_[v]->set_point(old);
+    if (ok && new_cost < old_cost) return true;
   }
+  w.moved = -1;
   return false;
+}
+
+// Moves w.moved where evaluate_relocation found it should go; w must be ws_[0].
+void Engine::commit_relocation(Workspace& w) {
+  const int v = w.moved;
+  vh_[v]->set_point(w.moved_to);
+  w.moved = -1;
+  commit_region(w);
+  collect_affected(v);
+  ++stats_.relocations;
+}
+
+// Moves v to v* when that lowers the star's cost, reassigning its points (Sec. 3.4).
+bool Engine::relocate(int v) {
+  if (!evaluate_relocation(ws_[0], v)) return false;
+  commit_relocation(ws_[0]);
+  return true;
+}
+
+// A round of relocation of every vertex, in the order of dense_; a vertex that stayed put last
+// time stays put while its neighbourhood is the same. Blocks of vertices are evaluated at once
+// on all threads against the triangulation as it stands, then taken in order: one whose
+// neighbourhood a move of its block changed (or after a compaction of the pool) is evaluated
+// again, so the moves are those of one vertex at a time. Returns how many moved.
+size_t Engine::relocation_round() {
+  const std::vector<int> order(dense_);
+  const size_t T = static_cast<size_t>(parallel_.threads());
+  const size_t block = T > 1 ? kRelocationBlock : 1;
+  if (relocation_ws_.size() < block) relocation_ws_.resize(block);
+  relocation_ok_.resize(block);
+  size_t moved = 0;
+  for (size_t b0 = 0; b0 < order.size(); b0 += block) {
+    const size_t n = std::min(block, order.size() - b0);
+    const uint64_t epoch = epoch_;
+    const size_t compactions = compactions_;
+    auto stays = [&](int v) { return relocation_failed_at_[v] > changed_at_[v]; };
+    if (n > 1) {
+      parallel_.run(static_cast<int>(n), [&](int i, int) {
+        const int v = order[b0 + i];
+        relocation_ok_[i] = !stays(v) && evaluate_relocation(relocation_ws_[i], v);
+      });
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const int v = order[b0 + i];
+      if (stays(v)) continue;
+      bool ok;
+      if (n > 1 && changed_at_[v] <= epoch && compactions_ == compactions) {
+        ok = relocation_ok_[i];
+        if (ok) std::swap(ws_[0], relocation_ws_[i]);
+      } else {
+        ok = evaluate_relocation(ws_[0], v);
+      }
+      if (ok) {
+        commit_relocation(ws_[0]);
+        ++moved;
+      } else {
+        relocation_failed_at_[v] = epoch_ + 1;
+      }
+    }
+  }
+  return moved;
 }
 
 // --- Queues (Sec. 3.3 and 3.6.2) ---------------------------------------------------------------
@@ -1447,16 +1505,8 @@ ReconstructResult Engine::run() {
   }
   // A few rounds of relocation of every vertex at the end (each move lowers the cost).
   if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
-    for (size_t round = 0; round < opt_.final_relocation_rounds; ++round) {
-      size_t moved = 0;
-      for (int v : std::vector<int>(dense_)) {
-        // A vertex that stayed put last time stays put while its neighbourhood is the same.
-        if (relocation_failed_at_[v] > changed_at_[v]) continue;
-        if (relocate(v)) ++moved;
-        else relocation_failed_at_[v] = epoch_ + 1;
-      }
-      if (moved == 0) break;
-    }
+    for (size_t round = 0; round < opt_.final_relocation_rounds; ++round)
+      if (relocation_round() == 0) break;
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
   auto count = [&](const Workspace& w) {
@@ -1469,6 +1519,7 @@ ReconstructResult Engine::run() {
   for (const Workspace& w : ws_) count(w);
   count(winner_ws_);  // the work areas trade places with it and with those of batches
   for (const Workspace& w : batch_best_ws_) count(w);
+  for (const Workspace& w : relocation_ws_) count(w);
   stats_.seconds_simplify = seconds_since(t1);
   if (exhaustive_) stats_.seconds_exhaustive = seconds_since(exhaustive_since_);
 

@@ -65,6 +65,7 @@ struct Workspace {
   std::vector<int> collected_record;         // the record each came from
   std::vector<double> collected_x, collected_y;  // their coordinates
   int moved = -1;                            // the vertex a relocation moves (-1: none)
+  Point moved_to;                            // and where: its position in this work area
   std::vector<double> best_d;                // per collected sample: squared distance to the nearest segment so far
   std::vector<int64_t> best_segment;         // and that segment (as wide as a double, for vector selects)
   int collected_src = -1;                    // the vertex whose star they are (-1: none)
@@ -123,7 +124,10 @@ private:
 
   // --- relocation (Sec. 3.4)
   bool relocate(int v);
-  bool optimal_position(int v, Vec2& out);
+  bool evaluate_relocation(Workspace& w, int v);
+  void commit_relocation(Workspace& w);
+  size_t relocation_round();
+  bool optimal_position(const Workspace& w, int v, Vec2& out) const;
 
   // --- queues (Sec. 3.3, 3.6.2)
   bool pick_random(int& src, int& dst, int& ring_index);
@@ -138,6 +142,8 @@ private:
   void switch_to_exhaustive();
   bool is_pin(int v) const { return v < 4; }
   Point pos(int v) const { return vh_[v]->point(); }
+  // v's position in a work area's evaluation (a relocation's vertex where it would go).
+  Point pos(const Workspace& w, int v) const { return v == w.moved ? w.moved_to : vh_[v]->point(); }
   bool relocation_active() const;
 
   // --- results (Sec. 3.5)
@@ -217,6 +223,8 @@ private:
   // candidate it is (-1: none), kept for apply_collapse while its star and the pool stand.
   std::vector<Workspace> batch_best_ws_;
   std::vector<int> batch_best_;
+  std::vector<Workspace> relocation_ws_;  // relocation_round: by vertex of a block
+  std::vector<char> relocation_ok_;
   size_t compactions_ = 0, batch_compactions_ = 0;
 
   ReconstructStats stats_;
