@@ -1093,30 +1093,23 @@ void Engine::commit_relocation(Workspace& w) {
   ++stats_.relocations;
 }
 
-// Moves v to v* when that lowers the star's cost, reassigning its points (Sec. 3.4).
-bool Engine::relocate(int v) {
-  if (!evaluate_relocation(ws_[0], v)) return false;
-  commit_relocation(ws_[0]);
-  return true;
-}
-
-// A round of relocation of every vertex, in the order of dense_; a vertex that stayed put last
-// time stays put while its neighbourhood is the same. Blocks of vertices are evaluated at once
-// on all threads against the triangulation as it stands, then taken in order: one whose
-// neighbourhood a move of its block changed (or after a compaction of the pool) is evaluated
-// again, so the moves are those of one vertex at a time. Returns how many moved.
-size_t Engine::relocation_round() {
-  const std::vector<int> order(dense_);
+// Relocates the vertices of `order` one after another (those whose last attempt failed with
+// their neighbourhood the same since left out when `skip_unchanged`; the exhaustive queue
+// touched around each move when `touch`). Blocks of them are evaluated at once on all threads
+// against the triangulation as it stands, then taken in order: one whose neighbourhood a move
+// of its block changed (or after a compaction of the pool) is evaluated again, so the moves are
+// those of one vertex at a time. Returns how many moved.
+size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue) {
   const size_t T = static_cast<size_t>(parallel_.threads());
   const size_t block = T > 1 ? kRelocationBlock : 1;
   if (relocation_ws_.size() < block) relocation_ws_.resize(block);
   relocation_ok_.resize(block);
+  auto stays = [&](int v) { return skip_unchanged && relocation_failed_at_[v] > changed_at_[v]; };
   size_t moved = 0;
   for (size_t b0 = 0; b0 < order.size(); b0 += block) {
     const size_t n = std::min(block, order.size() - b0);
     const uint64_t epoch = epoch_;
     const size_t compactions = compactions_;
-    auto stays = [&](int v) { return relocation_failed_at_[v] > changed_at_[v]; };
     if (n > 1) {
       parallel_.run(static_cast<int>(n), [&](int i, int) {
         const int v = order[b0 + i];
@@ -1133,11 +1126,15 @@ size_t Engine::relocation_round() {
       } else {
         ok = evaluate_relocation(ws_[0], v);
       }
-      if (ok) {
-        commit_relocation(ws_[0]);
-        ++moved;
-      } else {
-        relocation_failed_at_[v] = epoch_ + 1;
+      if (!ok) {
+        if (skip_unchanged) relocation_failed_at_[v] = epoch_ + 1;
+        continue;
+      }
+      commit_relocation(ws_[0]);
+      ++moved;
+      if (touch_queue) {
+        const std::vector<int> around(affected_);  // collected by commit_relocation
+        for (int u : around) touch(u);
       }
     }
   }
@@ -1487,14 +1484,7 @@ ReconstructResult Engine::run() {
       todo.assign(affected_.begin(), affected_.end());
       for (int v : todo) touch(v);
     }
-    if (relocation_active()) {
-      for (int v : ring_ids) {
-        if (relocate(v) && exhaustive_) {
-          todo.assign(affected_.begin(), affected_.end());  // relocate collected them
-          for (int u : todo) touch(u);
-        }
-      }
-    }
+    if (relocation_active()) relocate_in_order(ring_ids, false, exhaustive_);
     if (opt_.validate) check_validity();
     if (!exhaustive_ && target_ > 0 && dense_.size() <= 5 * target_) switch_to_exhaustive();
     take_levels();
@@ -1506,7 +1496,7 @@ ReconstructResult Engine::run() {
   // A few rounds of relocation of every vertex at the end (each move lowers the cost).
   if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
     for (size_t round = 0; round < opt_.final_relocation_rounds; ++round)
-      if (relocation_round() == 0) break;
+      if (relocate_in_order(std::vector<int>(dense_), true, false) == 0) break;
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
   auto count = [&](const Workspace& w) {

@@ -123,10 +123,9 @@ private:
   bool apply_collapse(int src, int dst);
 
   // --- relocation (Sec. 3.4)
-  bool relocate(int v);
   bool evaluate_relocation(Workspace& w, int v);
   void commit_relocation(Workspace& w);
-  size_t relocation_round();
+  size_t relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue);
   bool optimal_position(const Workspace& w, int v, Vec2& out) const;
 
   // --- queues (Sec. 3.3, 3.6.2)
@@ -223,7 +222,7 @@ private:
   // candidate it is (-1: none), kept for apply_collapse while its star and the pool stand.
   std::vector<Workspace> batch_best_ws_;
   std::vector<int> batch_best_;
-  std::vector<Workspace> relocation_ws_;  // relocation_round: by vertex of a block
+  std::vector<Workspace> relocation_ws_;  // relocate_in_order: by vertex of a block
   std::vector<char> relocation_ok_;
   size_t compactions_ = 0, batch_compactions_ = 0;
 
