@@ -1102,8 +1102,9 @@ void Engine::commit_relocation(Workspace& w) {
 size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue) {
   const size_t T = static_cast<size_t>(parallel_.threads());
   const size_t block = T > 1 ? kRelocationBlock : 1;
-  if (relocation_ws_.size() < block) relocation_ws_.resize(block);
-  relocation_ok_.resize(block);
+  const size_t used = std::min(block, order.size());  // work areas grow to the stars they see
+  if (relocation_ws_.size() < used) relocation_ws_.resize(used);
+  relocation_ok_.resize(used);
   auto stays = [&](int v) { return skip_unchanged && relocation_failed_at_[v] > changed_at_[v]; };
   size_t moved = 0;
   for (size_t b0 = 0; b0 < order.size(); b0 += block) {
