@@ -877,7 +877,7 @@ void Engine::simulate_candidates() {
   const int n = static_cast<int>(todo_.size());
   // About four edges' points are reassigned per simulation.
   const double star_points = 4.0 * static_cast<double>(distinct_) / static_cast<double>(std::max<size_t>(1, dense_.size()));
-  const bool by_target = !(opt_.tolerance > 0) && !(opt_.tangential_tolerance > 0);
+  const bool by_target = !by_tolerance_;
   // Multiple-choice rounds by tolerance stay on one thread: most of their simulations stop at the
   // first edge that breaks the tolerance, the wake-ups cost more than that work, and one thread
   // keeps the winner's simulation for apply_collapse (the benchmark's page: that phase 2.9 s ->
@@ -1497,7 +1497,7 @@ ReconstructResult Engine::run() {
   // A few rounds of relocation of every vertex at the end (each move lowers the cost).
   if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
     for (size_t round = 0; round < opt_.final_relocation_rounds; ++round)
-      if (relocate_in_order(std::vector<int>(dense_), true, false) == 0) break;
+      if (relocate_in_order(dense_, true, false) == 0) break;
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
   auto count = [&](const Workspace& w) {
