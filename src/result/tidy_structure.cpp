@@ -363,17 +363,27 @@ private:
     edge(e).a = edge(e).b = -1;
   }
 
+  // Calls fn on points of segment (p, q) at most half a unit apart, from p on (and q itself when
+  // with_end), until fn returns false; returns whether it went to the end.
+  template <class F>
+  static bool each_half_unit(Vec2 p, Vec2 q, bool with_end, F&& fn) {
+    const int n = std::max(1, static_cast<int>(std::ceil(2 * dist(p, q))));
+    for (int k = 0; k < n + (with_end ? 1 : 0); ++k) {
+      const double t = static_cast<double>(k) / n;
+      if (!fn(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y))) return false;
+    }
+    return true;
+  }
+
   // The share of a polyline's length (sampled every half unit) that lies on ink.
   double ink_share(const std::vector<Vec2>& points) const {
     size_t on = 0, all = 0;
     for (size_t k = 0; k + 1 < points.size(); ++k) {
-      const Vec2 p = points[k], q = points[k + 1];
-      const int n = std::max(1, static_cast<int>(std::ceil(2 * dist(p, q))));
-      for (int i = 0; i < n; ++i) {
-        const double t = static_cast<double>(i) / n;
-        on += on_ink_(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)) ? 1 : 0;
+      each_half_unit(points[k], points[k + 1], false, [&](double x, double y) {
+        on += on_ink_(x, y) ? 1 : 0;
         ++all;
-      }
+        return true;
+      });
     }
     return all ? static_cast<double>(on) / static_cast<double>(all) : 1.0;
   }
@@ -381,13 +391,7 @@ private:
   // Does segment (p, q) run over ink all the way (sampled every half unit)? False when where the
   // ink lies is not known.
   bool over_ink(Vec2 p, Vec2 q) const {
-    if (!on_ink_) return false;
-    const int n = std::max(1, static_cast<int>(std::ceil(2 * dist(p, q))));
-    for (int k = 0; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      if (!on_ink_(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y))) return false;
-    }
-    return true;
+    return on_ink_ && each_half_unit(p, q, true, [&](double x, double y) { return on_ink_(x, y); });
   }
 
   Reconstruction& r_;
