@@ -1133,10 +1133,8 @@ size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchan
       }
       commit_relocation(ws_[0]);
       ++moved;
-      if (touch_queue) {
-        const std::vector<int> around(affected_);  // collected by commit_relocation
-        for (int u : around) touch(u);
-      }
+      if (touch_queue)
+        for (int u : affected_) touch(u);  // collected by commit_relocation
     }
   }
   return moved;
@@ -1153,13 +1151,15 @@ static size_t random_below(uint64_t& state, size_t n) {
   return static_cast<size_t>((static_cast<unsigned __int128>(z) * n) >> 64);
 }
 
-// As pick_random, from the random stream `state` and into w: callable from any thread.
-bool Engine::pick_random(Workspace& w, uint64_t& state, int& src, int& dst, int& ring_index) const {
+// A random half-edge from an alive vertex to a neighbour that is not a pin, its star left in w;
+// below(n) draws a number in [0, n).
+template <class Below>
+bool Engine::pick_with(Workspace& w, Below&& below, int& src, int& dst, int& ring_index) const {
   if (dense_.empty()) return false;
   for (int tries = 0; tries < 8; ++tries) {
-    src = dense_[random_below(state, dense_.size())];
+    src = dense_[below(dense_.size())];
     collect_star(vh_[src], w.star);
-    ring_index = static_cast<int>(random_below(state, w.star.ring.size()));
+    ring_index = static_cast<int>(below(w.star.ring.size()));
     dst = w.star.ring[ring_index]->info();
     if (!is_pin(dst)) return true;
   }
@@ -1171,21 +1171,21 @@ bool Engine::pick_random(Workspace& w, uint64_t& state, int& src, int& dst, int&
 // (drawn from rng_ in order), so the picks do not depend on the thread count.
 void Engine::simulate_batch() {
   const size_t k = opt_.sample_size;
-  batch_rounds_ = std::max<size_t>(1, opt_.batch_rounds);
   batch_next_ = 0;
   batch_epoch_ = epoch_;
-  const size_t n = batch_rounds_ * k;
+  const size_t n = opt_.batch_rounds * k;
   batch_candidates_.assign(n, Candidate{-1, -1, -1, 0, false});
   batch_seeds_.resize(n);
   for (uint64_t& s : batch_seeds_) s = rng_();
   const size_t T = static_cast<size_t>(parallel_.threads());
-  batch_best_ws_.resize(batch_rounds_ * T);
-  batch_best_.assign(batch_rounds_ * T, -1);
+  batch_best_ws_.resize(opt_.batch_rounds * T);
+  batch_best_.assign(opt_.batch_rounds * T, -1);
   batch_compactions_ = compactions_;
   parallel_.run(static_cast<int>(n), [&](int i, int t) {
     Candidate& c = batch_candidates_[i];
     uint64_t state = batch_seeds_[i];
-    if (!pick_random(ws_[t], state, c.src, c.dst, c.ring_index)) {
+    auto below = [&state](size_t m) { return random_below(state, m); };
+    if (!pick_with(ws_[t], below, c.src, c.dst, c.ring_index)) {
       c.src = -1;
       return;
     }
@@ -1208,9 +1208,10 @@ void Engine::simulate_batch() {
   }
 }
 
-// The best candidate of the batch's next round: those whose star changed since the batch was
-// simulated are simulated again first, so the choice is the one their own round would make.
-bool Engine::best_of_batch_round(int& src, int& dst) {
+// The best candidate of the batch's next round (src -1: none): those whose star changed since
+// the batch was simulated are simulated again first, so the choice is the one their own round
+// would make.
+void Engine::best_of_batch_round(int& src, int& dst) {
   const size_t k = opt_.sample_size;
   double best = kInf;
   src = dst = -1;
@@ -1249,23 +1250,12 @@ bool Engine::best_of_batch_round(int& src, int& dst) {
     winner_dst_ = dst;
   }
   ++batch_next_;
-  return src >= 0;
 }
 
-// A random half-edge from an alive vertex to a neighbour that is not a pin.
+// A random pick of the run's generator, into ws_[0].
 bool Engine::pick_random(int& src, int& dst, int& ring_index) {
-  if (dense_.empty()) return false;
-  Workspace& w = ws_[0];
-  for (int tries = 0; tries < 8; ++tries) {
-    std::uniform_int_distribution<size_t> pv(0, dense_.size() - 1);
-    src = dense_[pv(rng_)];
-    collect_star(vh_[src], w.star);
-    std::uniform_int_distribution<size_t> pn(0, w.star.ring.size() - 1);
-    ring_index = static_cast<int>(pn(rng_));
-    dst = w.star.ring[ring_index]->info();
-    if (!is_pin(dst)) return true;
-  }
-  return false;
+  auto below = [this](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng_); };
+  return pick_with(ws_[0], below, src, dst, ring_index);
 }
 
 // Re-evaluates the best collapse out of v for the exhaustive queue.
@@ -1433,31 +1423,28 @@ ReconstructResult Engine::run() {
   // low, random picks waste their simulations and the exhaustive queue takes over.
   double success_rate = 1;
   size_t next_report = 0;
-  std::vector<int> ring_ids, todo;
+  std::vector<int> ring_ids;
   // Multiple choice by tolerance goes by batches of rounds (simulate_batch); to a vertex target,
   // a round at a time, its candidates bounded first.
   if (opt_.batch_rounds == 0) opt_.batch_rounds = distinct_ > kBatchMinPoints ? kBatchRounds : 1;
   const bool batched = opt_.batch_rounds > 1 && opt_.sample_size > 0 && by_tolerance_;
   while (dense_.size() > stop_at) {
     int src = -1, dst = -1;
-    if (!exhaustive_ && batched) {
-      if (batch_next_ >= batch_rounds_) simulate_batch();
-      if (!best_of_batch_round(src, dst)) {
-        success_rate *= 1 - kRateWindow;
-        if (success_rate < kMinSuccessRate) switch_to_exhaustive();
-        continue;
+    if (!exhaustive_) {
+      if (batched) {
+        if (batch_candidates_.empty() || batch_next_ == opt_.batch_rounds) simulate_batch();
+        best_of_batch_round(src, dst);
+      } else {
+        candidates_.clear();
+        for (size_t s = 0; s < opt_.sample_size; ++s) {
+          int u, w, i;
+          if (pick_random(u, w, i)) candidates_.push_back({u, w, i, 0, false});
+        }
+        simulate_candidates();
+        double best = kInf;
+        for (const Candidate& c : candidates_)
+          if (c.ok && c.delta < best) { best = c.delta; src = c.src; dst = c.dst; }
       }
-      success_rate = (1 - kRateWindow) * success_rate + kRateWindow;
-    } else if (!exhaustive_) {
-      candidates_.clear();
-      for (size_t s = 0; s < opt_.sample_size; ++s) {
-        int u, w, i;
-        if (pick_random(u, w, i)) candidates_.push_back({u, w, i, 0, false});
-      }
-      simulate_candidates();
-      double best = kInf;
-      for (const Candidate& c : candidates_)
-        if (c.ok && c.delta < best) { best = c.delta; src = c.src; dst = c.dst; }
       if (src < 0) {
         success_rate *= 1 - kRateWindow;
         if (success_rate < kMinSuccessRate) switch_to_exhaustive();
@@ -1482,8 +1469,7 @@ ReconstructResult Engine::run() {
     ring_ids.clear();
     for (VertexHandle u : ws_[0].star.ring) ring_ids.push_back(u->info());
     if (exhaustive_) {
-      todo.assign(affected_.begin(), affected_.end());
-      for (int v : todo) touch(v);
+      for (int v : affected_) touch(v);  // (touch never collects)
     }
     if (relocation_active()) relocate_in_order(ring_ids, false, exhaustive_);
     if (opt_.validate) check_validity();

@@ -130,9 +130,10 @@ private:
 
   // --- queues (Sec. 3.3, 3.6.2)
   bool pick_random(int& src, int& dst, int& ring_index);
-  bool pick_random(Workspace& w, uint64_t& state, int& src, int& dst, int& ring_index) const;
+  template <class Below>
+  bool pick_with(Workspace& w, Below&& below, int& src, int& dst, int& ring_index) const;
   void simulate_batch();
-  bool best_of_batch_round(int& src, int& dst);
+  void best_of_batch_round(int& src, int& dst);
   void update_vertex(int v);
   int best_collapse(Workspace& w, int v, double& delta);
   void update_fresh();
@@ -211,12 +212,12 @@ private:
   std::vector<int> by_bound_, batch_;
   std::vector<PendingCollapse> pending_;  // by candidate
   std::vector<Candidate> candidates_;
-  // Multiple-choice rounds by tolerance, picked and simulated kBatchRounds at a time against the
+  // Multiple-choice rounds by tolerance, picked and simulated batch_rounds at a time against the
   // triangulation as it stood (batch_epoch_); a round's candidates whose star changed since are
   // simulated again when their round comes.
   std::vector<Candidate> batch_candidates_;
   std::vector<uint64_t> batch_seeds_;
-  size_t batch_next_ = 0, batch_rounds_ = 0;
+  size_t batch_next_ = 0;   // the next round of the batch
   uint64_t batch_epoch_ = 0;
   // By round and thread, the work area of that thread's best candidate of the round, and which
   // candidate it is (-1: none), kept for apply_collapse while its star and the pool stand.
