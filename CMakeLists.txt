@@ -48,6 +48,7 @@ add_library(otvec
   src/raster/image_points.cpp
   src/raster/image_allocator.cpp
   src/raster/image_header.cpp
+  src/raster/page_distance.cpp
   src/export/polylines.cpp
   src/export/page.cpp
   src/export/safe_file.cpp

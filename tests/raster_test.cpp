@@ -3,6 +3,7 @@
 #include "otvec/errors.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
+#include "raster/page_distance.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <random>
 
@@ -601,4 +603,44 @@ TEST(Raster, LargeBlobIsLinear) {
   const RasterPoints rp = read_image_points(write_image(dir, "blob.png", img), o);
   EXPECT_EQ(rp.points.points.size(), 660u * 660u);
   for (size_t i = 0; i < rp.points.points.size(); i += 997) EXPECT_GT(rp.points.points[i].width, 600);
+}
+
+TEST(Raster, PageDistanceIsOpenCVsDistanceTransform) {
+  // The front end's own transform gives OpenCV's floats to the last bit (L2, 5 x 5 mask): random
+  // masks of several densities and shapes, strokes, ink along the borders, no page at all (every
+  // pixel far), no ink, and a row or a column alone.
+  std::vector<cv::Mat> masks;
+  for (int seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(seed);
+    cv::Mat m(40 + 17 * seed, 30 + 23 * seed, CV_8UC1, cv::Scalar(0));
+    std::uniform_int_distribution<int> ux(0, m.cols - 1), uy(0, m.rows - 1), th(1, 25);
+    for (int k = 0; k < 3 + seed; ++k) cv::line(m, {ux(rng), uy(rng)}, {ux(rng), uy(rng)}, cv::Scalar(255), th(rng));
+    if (seed % 2) cv::rectangle(m, {0, 0}, {m.cols - 1, m.rows - 1}, cv::Scalar(255), 3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x)
+        if (u(rng) < 0.01 * seed) m.at<uint8_t>(y, x) = u(rng) < 0.5 ? 0 : 7;  // any non-zero is ink
+    masks.push_back(m);
+  }
+  masks.push_back(cv::Mat(33, 47, CV_8UC1, cv::Scalar(255)));
+  masks.push_back(cv::Mat(33, 47, CV_8UC1, cv::Scalar(0)));
+  cv::Mat row(1, 60, CV_8UC1, cv::Scalar(255)), col(60, 1, CV_8UC1, cv::Scalar(255)), one(1, 1, CV_8UC1, cv::Scalar(255));
+  row.at<uint8_t>(0, 20) = col.at<uint8_t>(20, 0) = 0;
+  masks.push_back(row);
+  masks.push_back(col);
+  masks.push_back(one);
+  cv::Mat big(3000, 2000, CV_8UC1, cv::Scalar(255));  // distances over 2^24 in fixed point
+  big.at<uint8_t>(0, 0) = 0;
+  masks.push_back(big);
+  for (size_t i = 0; i < masks.size(); ++i) {
+    cv::Mat want;
+    cv::distanceTransform(masks[i], want, cv::DIST_L2, cv::DIST_MASK_5);
+    const cv::Mat got = detail::page_distance(masks[i]);
+    ASSERT_EQ(got.size(), want.size()) << "mask " << i;
+    ASSERT_EQ(got.type(), CV_32F) << "mask " << i;
+    size_t differ = 0;
+    for (int y = 0; y < want.rows; ++y)
+      for (int x = 0; x < want.cols; ++x) differ += std::memcmp(&got.at<float>(y, x), &want.at<float>(y, x), sizeof(float)) != 0;
+    EXPECT_EQ(differ, 0u) << "mask " << i << " (" << want.cols << " x " << want.rows << ")";
+  }
 }

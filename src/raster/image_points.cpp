@@ -4,6 +4,7 @@
 #include "image_allocator.h"
 #include "memory/huge_pages.h"
 #include "image_header.h"
+#include "raster/page_distance.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -231,71 +232,101 @@ void fill_pinholes(cv::Mat& ink) {
   }
 }
 
-// For every ink pixel, 1 + the index in `ridge` of the ridge pixel nearest to it through the
-// ink, or 0 when none is reached: the 5 x 5 chamfer distance transform (weights 1, 1.4 and
-// 2.1969, as OpenCV's for L2) from the ridge pixels over the ink alone (a knight's move of the
-// mask may jump a gap of one pixel), in a forward and a backward raster scan, each ink pixel
-// taking the label of the neighbour it is nearest through. Off the ink the labels are undefined.
-// (OpenCV's labelled transform runs over the whole image, page included: four times the work on
-// a page of line art, and a pixel could take the axis of another stroke across the page.)
-cv::Mat nearest_ridge(const cv::Mat& ink, const std::vector<cv::Point>& ridge) {
-  const int rows = ink.rows, cols = ink.cols;
-  constexpr float kA = 1.0f, kB = 1.4f, kC = 2.1969f;
-  constexpr float kFar = std::numeric_limits<float>::infinity();
-  cv::Mat label(rows, cols, CV_32S), dist(rows, cols, CV_32F);
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* k = ink.ptr<uint8_t>(y);
-    int* l = label.ptr<int>(y);
-    float* d = dist.ptr<float>(y);
-    for (int x = 0; x < cols; ++x)
-      if (k[x]) { l[x] = 0; d[x] = kFar; }
+// The ink pixels numbered in row-major order: a bit per pixel, and for each 64-pixel word of a
+// row the count of ink pixels before it, so that a pixel's number is a table read and a popcount.
+class InkNumbers {
+public:
+  explicit InkNumbers(const cv::Mat& ink) : rows_(ink.rows), cols_(ink.cols), words_((ink.cols + 63) / 64) {
+    bits_.assign(static_cast<size_t>(rows_) * words_, 0);
+    before_.resize(bits_.size());
+    uint32_t n = 0;
+    for (int y = 0; y < rows_; ++y) {
+      const uint8_t* k = ink.ptr<uint8_t>(y);
+      uint64_t* b = &bits_[static_cast<size_t>(y) * words_];
+      for (int x = 0; x < cols_; ++x)
+        if (k[x]) b[x >> 6] |= uint64_t{1} << (x & 63);
+      for (int w = 0; w < words_; ++w) {
+        before_[static_cast<size_t>(y) * words_ + w] = n;
+        n += static_cast<uint32_t>(__builtin_popcountll(b[w]));
+      }
+    }
+    count_ = n;
   }
+  uint32_t count() const { return count_; }
+  int words() const { return words_; }
+  // The bits of word w of row y (pixel 64 w + i is bit i).
+  uint64_t word(int y, int w) const { return bits_[static_cast<size_t>(y) * words_ + w]; }
+  // The number of the first ink pixel of word w of row y, or of the next one after it.
+  uint32_t first(int y, int w) const { return before_[static_cast<size_t>(y) * words_ + w]; }
+  bool ink(int x, int y) const {
+    return x >= 0 && y >= 0 && x < cols_ && y < rows_ && (word(y, x >> 6) >> (x & 63) & 1);
+  }
+  // The number of the ink pixel (x, y).
+  uint32_t number(int x, int y) const {
+    const uint64_t below = (uint64_t{1} << (x & 63)) - 1;
+    return first(y, x >> 6) + static_cast<uint32_t>(__builtin_popcountll(word(y, x >> 6) & below));
+  }
+
+private:
+  int rows_, cols_, words_;
+  uint32_t count_ = 0;
+  std::vector<uint64_t> bits_;
+  std::vector<uint32_t> before_;
+};
+
+// For every ink pixel (by its number), 1 + the index in `ridge` of the ridge pixel nearest to it
+// through the ink, or 0 when none is reached: the 5 x 5 chamfer distance transform (weights 1,
+// 1.4 and 2.1969, as OpenCV's for L2) from the ridge pixels over the ink alone (a knight's move
+// of the mask may jump a gap of one pixel), in a forward and a backward raster scan, each ink
+// pixel taking the label of the neighbour it is nearest through. Only the ink pixels are
+// stored and visited. (OpenCV's labelled transform runs over the whole image, page included:
+// four times the work on a page of line art, and a pixel could take the axis of another stroke
+// across the page.)
+std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, const std::vector<cv::Point>& ridge) {
+  constexpr float kA = 1.0f, kB = 1.4f, kC = 2.1969f;
+  std::vector<int> label(ink.count(), 0);
+  std::vector<float> dist(ink.count(), std::numeric_limits<float>::infinity());
   for (size_t i = 0; i < ridge.size(); ++i) {
-    label.at<int>(ridge[i].y, ridge[i].x) = static_cast<int>(i) + 1;
-    dist.at<float>(ridge[i].y, ridge[i].x) = 0;
+    const uint32_t n = ink.number(ridge[i].x, ridge[i].y);
+    label[n] = static_cast<int>(i) + 1;
+    dist[n] = 0;
   }
   // One scan, rows and columns ascending (dir 1) or descending (-1), over the half of the mask
   // already passed: x - dir in this row, x - dir .. x + dir in the row before, x -+ dir two rows
   // before, x -+ 2 dir in the row before (in this order: the first of equal distances wins).
   auto scan = [&](int dir) {
-    const int y0 = dir > 0 ? 0 : rows - 1, x0 = dir > 0 ? 0 : cols - 1;
-    for (int y = y0; y >= 0 && y < rows; y += dir) {
-      const uint8_t* k = ink.ptr<uint8_t>(y);
-      float* d = dist.ptr<float>(y);
-      int* l = label.ptr<int>(y);
+    const int words = ink.words();
+    uint32_t n = dir > 0 ? 0 : ink.count() - 1;  // the number of the pixel at hand
+    for (int y = dir > 0 ? 0 : rows - 1; y >= 0 && y < rows; y += dir) {
       const int y1 = y - dir, y2 = y - 2 * dir;
-      const bool has1 = y1 >= 0 && y1 < rows, has2 = y2 >= 0 && y2 < rows;
-      const uint8_t* k1 = has1 ? ink.ptr<uint8_t>(y1) : nullptr;
-      const float* d1 = has1 ? dist.ptr<float>(y1) : nullptr;
-      const int* l1 = has1 ? label.ptr<int>(y1) : nullptr;
-      const uint8_t* k2 = has2 ? ink.ptr<uint8_t>(y2) : nullptr;
-      const float* d2 = has2 ? dist.ptr<float>(y2) : nullptr;
-      const int* l2 = has2 ? label.ptr<int>(y2) : nullptr;
-      for (int x = x0; x >= 0 && x < cols; x += dir) {
-        if (!k[x] || d[x] == 0) continue;
-        float best = d[x];
-        int lab = l[x];
-        auto take = [&](const uint8_t* kr, const float* dr, const int* lr, int xx, float w) {
-          if (xx < 0 || xx >= cols || !kr[xx]) return;
-          const float c = dr[xx] + w;
-          if (c < best) { best = c; lab = lr[xx]; }
-        };
-        take(k, d, l, x - dir, kA);
-        if (has1) {
-          take(k1, d1, l1, x - dir, kB);
-          take(k1, d1, l1, x, kA);
-          take(k1, d1, l1, x + dir, kB);
+      for (int w = dir > 0 ? 0 : words - 1; w >= 0 && w < words; w += dir) {
+        uint64_t bits = ink.word(y, w);
+        while (bits) {
+          const int b = dir > 0 ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+          bits &= ~(uint64_t{1} << b);
+          const int x = 64 * w + b;
+          const uint32_t here = n;
+          n += dir;
+          if (dist[here] == 0) continue;
+          float best = dist[here];
+          int lab = label[here];
+          auto take = [&](int xx, int yy, float wt) {
+            if (!ink.ink(xx, yy)) return;
+            const uint32_t m = ink.number(xx, yy);
+            const float c = dist[m] + wt;
+            if (c < best) { best = c; lab = label[m]; }
+          };
+          take(x - dir, y, kA);
+          take(x - dir, y1, kB);
+          take(x, y1, kA);
+          take(x + dir, y1, kB);
+          take(x - dir, y2, kC);
+          take(x + dir, y2, kC);
+          take(x - 2 * dir, y1, kC);
+          take(x + 2 * dir, y1, kC);
+          dist[here] = best;
+          label[here] = lab;
         }
-        if (has2) {
-          take(k2, d2, l2, x - dir, kC);
-          take(k2, d2, l2, x + dir, kC);
-        }
-        if (has1) {
-          take(k1, d1, l1, x - 2 * dir, kC);
-          take(k1, d1, l1, x + 2 * dir, kC);
-        }
-        d[x] = best;
-        l[x] = lab;
       }
     }
   };
@@ -343,15 +374,16 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < cols; ++x)
       if (!not_ridge.at<uint8_t>(y, x)) ridge.push_back({x, y});
-  const cv::Mat label = nearest_ridge(ink, ridge);
-  size_t i = 0;
+  const std::vector<int> label = nearest_ridge(InkNumbers(ink), rows, ridge);
+  size_t i = 0, n = 0;  // the kept pixel's point, the ink pixel's number
   for (int y = 0; y < rows; ++y) {
     const uint8_t* k = kept.ptr<uint8_t>(y);
-    const int* l = label.ptr<int>(y);
+    const uint8_t* m = ink.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
-      if (!k[x]) continue;
+      if (!m[x]) continue;
+      const int li = label[n++] - 1;
+      if (!k[x]) continue;  // a filled pinhole
       WeightedPoint& p = pts[i++];
-      const int li = l[x] - 1;
       if (li < 0 || li >= static_cast<int>(ridge.size())) {
         p.width = unit_len;
         continue;
@@ -597,7 +629,8 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
         px.for_each_row(r, [&](int x, double v, double) { l[x] = static_cast<float>(v); });
       }
       const cv::Mat bg = estimate_background(lum, opt.background_radius / unit_len, dark_ink);
-      mass_map.create(img.rows, img.cols, CV_32F);
+      // The mass takes the luminance's place (each pixel's from its own luminance only).
+      mass_map = lum;
       for (int r = 0; r < img.rows; ++r) {
         const float* l = lum.ptr<float>(r);
         const float* b = bg.ptr<float>(r);
@@ -659,13 +692,18 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     pts.push_back({(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0});
     if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
   });
+  // The image and its mass are done with: their memory goes before the stroke maps are made.
+  mass_map.release();
+  img.release();
   out.kept_pixels = pts.size();
   if (!kept.empty() && !pts.empty()) {
     cv::Mat ink = kept.clone(), dist;
     fill_pinholes(ink);
-    cv::distanceTransform(ink, dist, cv::DIST_L2, cv::DIST_MASK_5);
+    dist = detail::page_distance(ink);
     out.speck_fraction = speck_fraction(ink, dist);
     assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
+    dist.release();  // before the merge's arrays
+    kept.release();
     if (opt.contract && opt.merge_cell > 0 && pts.size() > opt.merge_min_points) merge_close_points(pts, opt.merge_cell * unit_len);
     out.mask.width = ink.cols;
     out.mask.height = ink.rows;
