@@ -42,6 +42,18 @@ inline double unit(T v) {
   else return static_cast<double>(v);
 }
 
+// The luminance of each 8-bit gray level.
+const std::array<double, 256>& gray_table() {
+  static const std::array<double, 256> lum = [] {
+    std::array<double, 256> t{};
+    for (int v = 0; v < 256; ++v) t[v] = unit(static_cast<uint8_t>(v));
+    return t;
+  }();
+  return lum;
+}
+
+int bin_of(double v) { return v > 0 ? std::min(kBins - 1, static_cast<int>(std::min(v, 1.0) * kBins)) : 0; }
+
 // Luminance (ITU-R 601, as OpenCV's gray conversion) and alpha of every pixel, row by row.
 struct Pixels {
   const cv::Mat& img;
@@ -55,17 +67,26 @@ struct Pixels {
       default: throw InvalidInput("unsupported pixel depth");
     }
   }
+  // Adds 1 to the bin of every pixel's luminance (an 8-bit gray image by counting its levels).
+  void add_to(std::array<double, kBins>& hist) const {
+    if (img.depth() == CV_8U && img.channels() == 1) {
+      std::array<uint64_t, 256> count{};
+      for (int r = 0; r < img.rows; ++r) {
+        const uint8_t* p = img.ptr<uint8_t>(r);
+        for (int x = 0; x < img.cols; ++x) ++count[p[x]];
+      }
+      for (int v = 0; v < 256; ++v) hist[bin_of(gray_table()[v])] += static_cast<double>(count[v]);
+      return;
+    }
+    for (int r = 0; r < img.rows; ++r) for_each_row(r, [&](int, double lum, double) { hist[bin_of(lum)] += 1; });
+  }
   template <class T, class Fn>
   void row_as(int row, Fn& fn) const {
     const T* p = img.ptr<T>(row);
     const int c = img.channels();
     if constexpr (sizeof(T) == 1) {
       if (c == 1) {  // 8-bit gray, the common case: the same values from a table
-        static const std::array<double, 256> lum = [] {
-          std::array<double, 256> t{};
-          for (int v = 0; v < 256; ++v) t[v] = unit(static_cast<uint8_t>(v));
-          return t;
-        }();
+        const std::array<double, 256>& lum = gray_table();
         for (int x = 0; x < img.cols; ++x) fn(x, lum[p[x]], 1.0);
         return;
       }
@@ -87,8 +108,6 @@ struct Pixels {
     }
   }
 };
-
-int bin_of(double v) { return v > 0 ? std::min(kBins - 1, static_cast<int>(std::min(v, 1.0) * kBins)) : 0; }
 
 // Otsu's threshold of a histogram over [0, 1].
 double otsu(const std::array<double, kBins>& hist) {
@@ -604,14 +623,15 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
 
   // Mass of every pixel, by mode: either computed on the fly from the rows, or from a full map.
   cv::Mat mass_map;  // CV_32F, when the mode needs whole-image filtering
+  std::array<double, kBins> mass_hist{};  // the histogram of mass, when made with the map
+  bool have_mass_hist = false;
   bool dark_ink = true;
   if (opt.mode == RasterMode::Gray) {
     if (opt.polarity == Polarity::Auto) {
       // Ink is the minority: a light page (median luminance above 1/2) has dark ink.
       std::array<double, kBins> hist{};
-      double total = 0;
-      for (int r = 0; r < img.rows; ++r)
-        px.for_each_row(r, [&](int, double lum, double) { hist[bin_of(lum)] += 1; total += 1; });
+      px.add_to(hist);
+      const double total = static_cast<double>(img.rows) * img.cols;
       double acc = 0;
       int median = kBins - 1;
       for (int i = 0; i < kBins; ++i) {
@@ -631,6 +651,8 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
       const cv::Mat bg = estimate_background(lum, opt.background_radius / unit_len, dark_ink);
       // The mass takes the luminance's place (each pixel's from its own luminance only).
       mass_map = lum;
+      std::vector<uint64_t> count(kBins, 0);  // the histogram as integers: the page's zeros apart
+      uint64_t zeros = 0;
       for (int r = 0; r < img.rows; ++r) {
         const float* l = lum.ptr<float>(r);
         const float* b = bg.ptr<float>(r);
@@ -639,8 +661,13 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
           // Ink measured against the local page: 0 on the page, 1 at full contrast.
           double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
           m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0));
+          if (m[x] > 0) ++count[bin_of(m[x])];
+          else ++zeros;
         }
       }
+      count[0] += zeros;
+      for (int i = 0; i < kBins; ++i) mass_hist[i] = static_cast<double>(count[i]);
+      have_mass_hist = true;
     }
   } else {
     cv::Mat lum(img.rows, img.cols, CV_32F);
@@ -676,9 +703,8 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   double threshold = 0;
   if (opt.threshold_kind == ThresholdKind::Value) threshold = opt.threshold;
   if (opt.threshold_kind == ThresholdKind::Otsu) {
-    std::array<double, kBins> hist{};
-    for_each_mass([&](int, int, double m) { hist[bin_of(m)] += 1; });
-    threshold = otsu(hist);
+    if (!have_mass_hist) for_each_mass([&](int, int, double m) { mass_hist[bin_of(m)] += 1; });
+    threshold = otsu(mass_hist);
   }
   out.threshold = threshold;
   std::vector<WeightedPoint>& pts = out.points.points;
