@@ -1340,10 +1340,17 @@ void Engine::update_vertex(int v) {
 }
 
 // Collects into affected_ the vertices whose best collapse may change with the star of
-// `center` (which must be in w.star): center, its ring and the vertices beyond its ring edges;
-// called when that star changes, it also voids their remembered failures.
+// `center` (which must be in w.star, its change in w.region): center, its ring and the vertices
+// beyond its ring edges; called when that star changes, it also voids their remembered
+// failures. A vertex beyond a ring edge that keeps its points (RegionEdge::kept) is left out:
+// its own star, faces, positions and records, is all as it was.
 void Engine::collect_affected(int center) {
   const Workspace& w = ws_[0];
+  auto kept = [&](int record) {
+    for (const RegionEdge& e : w.region)
+      if (e.record == record) return e.kept;
+    return false;
+  };
   affected_.clear();
   if (++stamp_now_ == 0) { std::fill(stamp_.begin(), stamp_.end(), 0); stamp_now_ = 1; }
   auto add = [&](VertexHandle u) {
@@ -1358,6 +1365,7 @@ void Engine::collect_affected(int center) {
   }
   for (size_t i = 0; i < w.star.faces.size(); ++i) {
     add(w.star.ring[i]);
+    if (kept(w.star.faces[i]->info()[w.star.at[i]])) continue;
     FaceHandle o = w.star.faces[i]->neighbor(w.star.at[i]);
     add(o->vertex(o->index(w.star.faces[i])));
   }
