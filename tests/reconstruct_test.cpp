@@ -418,6 +418,35 @@ TEST(Reconstruct, ApplyingTheSimulatedCollapseKeepsTheResult) {
   }
 }
 
+// A vertex beyond a ring edge that keeps its points is left out of the update stencil: the run
+// is the one that evaluates it again, on multiple choice by target and by tolerance (a round at
+// a time, and by batches on two threads), on the exhaustive queue (lazy and eager updates) and
+// with relocation after every collapse, with fewer simulations.
+TEST(Reconstruct, TrimmedStencilKeepsTheResult) {
+  auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 3000);
+  add_noise(points, 0.3, 29);
+  for (int mode = 0; mode < 6; ++mode) {
+    ReconstructOptions o = target(mode == 1 || mode == 3 || mode == 4 ? 0 : 30, 11);
+    if (mode == 1 || mode == 3 || mode == 4) o.tolerance = 0.3;
+    if (mode == 2 || mode == 4) o.sample_size = 0;
+    o.threads = mode == 3 ? 2 : 1;
+    o.batch_rounds = mode == 3 ? 8 : 1;
+    o.lazy_updates = mode != 2;
+    o.relocate_every_step = mode == 5;
+    o.validate = mode < 2;
+    o.trim_stencil = true;
+    const ReconstructResult on = reconstruct(points, o);
+    o.trim_stencil = false;
+    const ReconstructResult off = reconstruct(points, o);
+    SCOPED_TRACE(mode);
+    expect_same_result(on.result, off.result);
+    EXPECT_EQ(on.stats.collapses, off.stats.collapses);
+    EXPECT_EQ(on.stats.relocations, off.stats.relocations);
+    EXPECT_GT(on.stats.collapses, 100u);
+    EXPECT_LT(on.stats.simulations, off.stats.simulations);
+  }
+}
+
 // Candidates ruled out by their lower bounds are ones that could not have been chosen: the run
 // is the same with the bounds off, with fewer full simulations.
 TEST(Reconstruct, PruningByBoundsKeepsTheResult) {

@@ -56,6 +56,7 @@ struct ReconstructOptions {
   unsigned threads = 0;            //!< threads simulating candidate collapses (same result for any count); 0: the cores, at most 8
   bool prune_by_bounds = true;     //!< to a vertex target: skip candidates a cheap lower bound rules out (same result; false to compare)
   bool reuse_simulations = true;   //!< one thread: apply the chosen collapse from its simulation, not a new one (same result; false to compare)
+  bool trim_stencil = true;        //!< leave out of a change's update stencil the vertices beyond ring edges that keep their points (same result; false to compare)
   bool keep_triangulation = false; //!< also return the final triangulation's ghost edges (debug layer)
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
   //! Called now and then with (collapses done, collapses expected); may be empty.

@@ -1365,7 +1365,7 @@ void Engine::collect_affected(int center) {
   }
   for (size_t i = 0; i < w.star.faces.size(); ++i) {
     add(w.star.ring[i]);
-    if (kept(w.star.faces[i]->info()[w.star.at[i]])) continue;
+    if (opt_.trim_stencil && kept(w.star.faces[i]->info()[w.star.at[i]])) continue;
     FaceHandle o = w.star.faces[i]->neighbor(w.star.at[i]);
     add(o->vertex(o->index(w.star.faces[i])));
   }
