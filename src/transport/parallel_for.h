@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -45,11 +46,28 @@ public:
     generation_.fetch_add(1);
     generation_.notify_all();
     share(0, T);
+    spin_while([&] { return pending_.load(std::memory_order_relaxed) != 0; });
     for (int p = pending_.load(); p != 0; p = pending_.load()) pending_.wait(p);
     if (error_) std::rethrow_exception(error_);
   }
 
 private:
+  // Spins while busy() holds, for at most kSpin, before the caller sleeps on a futex: the next
+  // loop, or the other threads' share of this one, usually comes sooner, and on this project's
+  // virtualized machines a sleep and a wake-up cost some tens of microseconds each. It yields
+  // now and then, so that spinning threads do not starve working ones when there are more
+  // threads than cores (tests run side by side: without it the suite took three times as long).
+  template <class Busy>
+  static void spin_while(Busy&& busy) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int i = 1; busy(); ++i)
+      if (i % 256 == 0) {
+        if (std::chrono::steady_clock::now() > until) return;
+        std::this_thread::yield();  // a thread of an oversubscribed machine lets the others run
+      }
+  }
+  static constexpr std::chrono::microseconds kSpin{1000};
+
   void share(int t, int T) {
     try {
       for (int i = t; i < n_; i += T) (*fn_)(i, t);
@@ -61,8 +79,7 @@ private:
 
   void work(int t, uint64_t seen) {
     for (;;) {
-      // Spin a little (some microseconds) before sleeping: the next loop often comes that soon.
-      for (int spin = 0; spin < 20000 && generation_.load(std::memory_order_relaxed) == seen; ++spin) {}
+      spin_while([&] { return generation_.load(std::memory_order_relaxed) == seen; });
       generation_.wait(seen);
       seen = generation_.load();
       if (stop_) return;
