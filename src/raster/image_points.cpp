@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <random>
 
@@ -40,6 +41,21 @@ inline double unit(T v) {
   if constexpr (sizeof(T) == 1) return v / 255.0;
   else if constexpr (sizeof(T) == 2) return v / 65535.0;
   else return static_cast<double>(v);
+}
+
+// The bands of rows the per-pixel passes split an image into.
+int band_count(int rows) { return std::min(rows, 64); }
+
+// Calls fn(b, y0, y1) on every band b of the rows [0, rows) (rows y0 to y1 - 1), on OpenCV's
+// threads: for passes whose rows are independent (each writes its own rows, or its own band's
+// share), so that the result is the same for any split.
+template <class Fn>
+void for_row_bands(int rows, Fn&& fn) {
+  const int bands = band_count(rows);
+  cv::parallel_for_(cv::Range(0, bands), [&](const cv::Range& r) {
+    for (int b = r.start; b < r.end; ++b)
+      fn(b, static_cast<int>(int64_t{b} * rows / bands), static_cast<int>(int64_t{b + 1} * rows / bands));
+  });
 }
 
 // The luminance of each 8-bit gray level.
@@ -258,16 +274,18 @@ public:
   explicit InkNumbers(const cv::Mat& ink) : rows_(ink.rows), cols_(ink.cols), words_((ink.cols + 63) / 64) {
     bits_.assign(static_cast<size_t>(rows_) * words_, 0);
     before_.resize(bits_.size());
-    uint32_t n = 0;
-    for (int y = 0; y < rows_; ++y) {
-      const uint8_t* k = ink.ptr<uint8_t>(y);
-      uint64_t* b = &bits_[static_cast<size_t>(y) * words_];
-      for (int x = 0; x < cols_; ++x)
-        if (k[x]) b[x >> 6] |= uint64_t{1} << (x & 63);
-      for (int w = 0; w < words_; ++w) {
-        before_[static_cast<size_t>(y) * words_ + w] = n;
-        n += static_cast<uint32_t>(__builtin_popcountll(b[w]));
+    for_row_bands(rows_, [&](int, int y0, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        const uint8_t* k = ink.ptr<uint8_t>(y);
+        uint64_t* b = &bits_[static_cast<size_t>(y) * words_];
+        for (int x = 0; x < cols_; ++x)
+          if (k[x]) b[x >> 6] |= uint64_t{1} << (x & 63);
       }
+    });
+    uint32_t n = 0;
+    for (size_t w = 0; w < bits_.size(); ++w) {
+      before_[w] = n;
+      n += static_cast<uint32_t>(__builtin_popcountll(bits_[w]));
     }
     count_ = n;
   }
@@ -360,83 +378,97 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   auto D = [&](int y, int x) { return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.f : dist.at<float>(y, x); };
   cv::Mat not_ridge(rows, cols, CV_8U, cv::Scalar(255));
   std::vector<cv::Point> ridge;  // in row-major order: label k + 1 is ridge[k]
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* k = ink.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      if (!k[x]) continue;
-      const float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
-      const float g = std::hypot(gx, gy);
-      bool is_ridge = g < 0.25f;
-      if (!is_ridge) {
-        const int dx = static_cast<int>(std::lround(gx / g)), dy = static_cast<int>(std::lround(gy / g));
-        is_ridge = D(y, x) >= D(y + dy, x + dx) && D(y, x) >= D(y - dy, x - dx);
+  for_row_bands(rows, [&](int, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      const uint8_t* k = ink.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x) {
+        if (!k[x]) continue;
+        const float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
+        const float g = std::hypot(gx, gy);
+        bool is_ridge = g < 0.25f;
+        if (!is_ridge) {
+          const int dx = static_cast<int>(std::lround(gx / g)), dy = static_cast<int>(std::lround(gy / g));
+          is_ridge = D(y, x) >= D(y + dy, x + dx) && D(y, x) >= D(y - dy, x - dx);
+        }
+        if (is_ridge) not_ridge.at<uint8_t>(y, x) = 0;
       }
-      if (is_ridge) not_ridge.at<uint8_t>(y, x) = 0;
     }
-  }
+  });
   // Prune the medial branches that run into corners: a ridge pixel well below the largest
   // distance within its own inscribed circle is a branch, not the stroke's axis.
-  for (int y = 0; y < rows; ++y)
-    for (int x = 0; x < cols; ++x) {
-      if (not_ridge.at<uint8_t>(y, x)) continue;
-      const float d = D(y, x);
-      const int r = static_cast<int>(std::ceil(d)) + 1;
-      // At most 17 x 17 samples of the window, so that a large blob stays linear in its area.
-      const int step = std::max(1, r / 8);
-      float top = d;
-      for (int yy = std::max(0, y - r); yy <= std::min(rows - 1, y + r); yy += step) {
-        const float* row = dist.ptr<float>(yy);
-        for (int xx = std::max(0, x - r); xx <= std::min(cols - 1, x + r); xx += step) top = std::max(top, row[xx]);
-      }
-      if (d < kBranchRatio * top && top - d > 1.5f) not_ridge.at<uint8_t>(y, x) = 255;
-    }
-  for (int y = 0; y < rows; ++y)
-    for (int x = 0; x < cols; ++x)
-      if (!not_ridge.at<uint8_t>(y, x)) ridge.push_back({x, y});
-  const std::vector<int> label = nearest_ridge(InkNumbers(ink), rows, ridge);
-  size_t i = 0, n = 0;  // the kept pixel's point, the ink pixel's number
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* k = kept.ptr<uint8_t>(y);
-    const uint8_t* m = ink.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      if (!m[x]) continue;
-      const int li = label[n++] - 1;
-      if (!k[x]) continue;  // a filled pinhole
-      WeightedPoint& p = pts[i++];
-      if (li < 0 || li >= static_cast<int>(ridge.size())) {
-        p.width = unit_len;
-        continue;
-      }
-      const cv::Point s = ridge[li];
-      const float ds = D(s.y, s.x);
-      // Across the stroke: the gradient of D at p (or the way to s on a flat ridge).
-      float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
-      const float to_s = std::hypot(float(s.x - x), float(s.y - y));
-      float g = std::hypot(gx, gy);
-      float peak = 0;
-      if (g >= 0.25f || to_s > 0) {
-        if (g < 0.25f) {
-          gx = s.x - x;
-          gy = s.y - y;
-          g = to_s;
+  // (Each pixel reads the distances alone and writes its own mark: rows in any order.)
+  std::vector<std::vector<cv::Point>> band_ridge(band_count(rows));
+  for_row_bands(rows, [&](int b, int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < cols; ++x) {
+        if (not_ridge.at<uint8_t>(y, x)) continue;
+        const float d = D(y, x);
+        const int r = static_cast<int>(std::ceil(d)) + 1;
+        // At most 17 x 17 samples of the window, so that a large blob stays linear in its area.
+        const int step = std::max(1, r / 8);
+        float top = d;
+        for (int yy = std::max(0, y - r); yy <= std::min(rows - 1, y + r); yy += step) {
+          const float* row = dist.ptr<float>(yy);
+          for (int xx = std::max(0, x - r); xx <= std::min(cols - 1, x + r); xx += step) top = std::max(top, row[xx]);
         }
-        gx /= g;
-        gy /= g;
-        // The axis lies between pixels when the stroke is an even number of pixels wide: the
-        // peak of the parabola through D at s - g, s, s + g gives its offset from s along g.
-        const float dm = bilinear(dist, s.x - gx, s.y - gy), dp = bilinear(dist, s.x + gx, s.y + gy);
-        const float curve = dm - 2 * ds + dp;
-        peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
+        if (d < kBranchRatio * top && top - d > 1.5f) not_ridge.at<uint8_t>(y, x) = 255;
+        else band_ridge[b].push_back({x, y});
       }
-      // 2 D(s) - 1 pixels across an odd width; one more when the axis is between pixels.
-      p.width = std::max(1.0, 2.0 * ds - 1.0 + 2.0 * std::abs(peak)) * unit_len;
-      if (!contract) continue;
-      if (g < 0.25f && to_s == 0) continue;  // on a ridge with no slope: at the axis already
-      // The point goes to its ridge pixel, then across the stroke to the axis.
-      p.x = (s.x + 0.5 + peak * gx) * unit_len;
-      p.y = (s.y + 0.5 + peak * gy) * unit_len;
+  });
+  for (const std::vector<cv::Point>& r : band_ridge) ridge.insert(ridge.end(), r.begin(), r.end());
+  const InkNumbers numbers(ink);
+  const std::vector<int> label = nearest_ridge(numbers, rows, ridge);
+  // The first point of each row: the kept pixels before it.
+  std::vector<size_t> first_point(rows + 1, 0);
+  for_row_bands(rows, [&](int, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) first_point[y + 1] = static_cast<size_t>(cv::countNonZero(kept.row(y)));
+  });
+  for (int y = 0; y < rows; ++y) first_point[y + 1] += first_point[y];
+  for_row_bands(rows, [&](int, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      const uint8_t* k = kept.ptr<uint8_t>(y);
+      const uint8_t* m = ink.ptr<uint8_t>(y);
+      size_t i = first_point[y], n = numbers.first(y, 0);  // the kept pixel's point, the ink pixel's number
+      for (int x = 0; x < cols; ++x) {
+        if (!m[x]) continue;
+        const int li = label[n++] - 1;
+        if (!k[x]) continue;  // a filled pinhole
+        WeightedPoint& p = pts[i++];
+        if (li < 0 || li >= static_cast<int>(ridge.size())) {
+          p.width = unit_len;
+          continue;
+        }
+        const cv::Point s = ridge[li];
+        const float ds = D(s.y, s.x);
+        // Across the stroke: the gradient of D at p (or the way to s on a flat ridge).
+        float gx = 0.5f * (D(y, x + 1) - D(y, x - 1)), gy = 0.5f * (D(y + 1, x) - D(y - 1, x));
+        const float to_s = std::hypot(float(s.x - x), float(s.y - y));
+        float g = std::hypot(gx, gy);
+        float peak = 0;
+        if (g >= 0.25f || to_s > 0) {
+          if (g < 0.25f) {
+            gx = s.x - x;
+            gy = s.y - y;
+            g = to_s;
+          }
+          gx /= g;
+          gy /= g;
+          // The axis lies between pixels when the stroke is an even number of pixels wide: the
+          // peak of the parabola through D at s - g, s, s + g gives its offset from s along g.
+          const float dm = bilinear(dist, s.x - gx, s.y - gy), dp = bilinear(dist, s.x + gx, s.y + gy);
+          const float curve = dm - 2 * ds + dp;
+          peak = curve < -1e-3f ? std::clamp(0.5f * (dm - dp) / curve, -0.5f, 0.5f) : 0.f;
+        }
+        // 2 D(s) - 1 pixels across an odd width; one more when the axis is between pixels.
+        p.width = std::max(1.0, 2.0 * ds - 1.0 + 2.0 * std::abs(peak)) * unit_len;
+        if (!contract) continue;
+        if (g < 0.25f && to_s == 0) continue;  // on a ridge with no slope: at the axis already
+        // The point goes to its ridge pixel, then across the stroke to the axis.
+        p.x = (s.x + 0.5 + peak * gx) * unit_len;
+        p.y = (s.y + 0.5 + peak * gy) * unit_len;
+      }
     }
-  }
+  });
 }
 
 // Sorts (cell key, index) pairs as std::sort would, the key being (cell row << 32 | cell column):
@@ -644,29 +676,39 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     }
     if (opt.background_radius > 0) {
       cv::Mat lum(img.rows, img.cols, CV_32F);
-      for (int r = 0; r < img.rows; ++r) {
-        float* l = lum.ptr<float>(r);
-        px.for_each_row(r, [&](int x, double v, double) { l[x] = static_cast<float>(v); });
-      }
+      for_row_bands(img.rows, [&](int, int y0, int y1) {
+        for (int r = y0; r < y1; ++r) {
+          float* l = lum.ptr<float>(r);
+          px.for_each_row(r, [&](int x, double v, double) { l[x] = static_cast<float>(v); });
+        }
+      });
       const cv::Mat bg = estimate_background(lum, opt.background_radius / unit_len, dark_ink);
       // The mass takes the luminance's place (each pixel's from its own luminance only).
       mass_map = lum;
-      std::vector<uint64_t> count(kBins, 0);  // the histogram as integers: the page's zeros apart
-      uint64_t zeros = 0;
-      for (int r = 0; r < img.rows; ++r) {
-        const float* l = lum.ptr<float>(r);
-        const float* b = bg.ptr<float>(r);
-        float* m = mass_map.ptr<float>(r);
-        for (int x = 0; x < img.cols; ++x) {
-          // Ink measured against the local page: 0 on the page, 1 at full contrast.
-          double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
-          m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0));
-          if (m[x] > 0) ++count[bin_of(m[x])];
-          else ++zeros;
+      // The histogram as integer counts, a band's own, the page's zeros apart.
+      std::vector<std::vector<uint64_t>> count(band_count(img.rows), std::vector<uint64_t>(kBins, 0));
+      for_row_bands(img.rows, [&](int band, int y0, int y1) {
+        std::vector<uint64_t>& c = count[band];
+        uint64_t zeros = 0;
+        for (int r = y0; r < y1; ++r) {
+          const float* l = lum.ptr<float>(r);
+          const float* b = bg.ptr<float>(r);
+          float* m = mass_map.ptr<float>(r);
+          for (int x = 0; x < img.cols; ++x) {
+            // Ink measured against the local page: 0 on the page, 1 at full contrast.
+            double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
+            m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0));
+            if (m[x] > 0) ++c[bin_of(m[x])];
+            else ++zeros;
+          }
         }
+        c[0] += zeros;
+      });
+      for (int i = 0; i < kBins; ++i) {
+        uint64_t total = 0;
+        for (const std::vector<uint64_t>& c : count) total += c[i];
+        mass_hist[i] = static_cast<double>(total);
       }
-      count[0] += zeros;
-      for (int i = 0; i < kBins; ++i) mass_hist[i] = static_cast<double>(count[i]);
       have_mass_hist = true;
     }
   } else {
@@ -690,15 +732,16 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     if (mx > 0) mass_map *= 1.0 / mx;
   }
   out.inverted = !dark_ink;
-  auto for_each_mass = [&](auto&& fn) {
-    for (int r = 0; r < img.rows; ++r) {
-      if (!mass_map.empty()) {
-        const float* m = mass_map.ptr<float>(r);
-        for (int x = 0; x < img.cols; ++x) fn(x, r, static_cast<double>(m[x]));
-      } else {
-        px.for_each_row(r, [&](int x, double lum, double) { fn(x, r, dark_ink ? 1 - lum : lum); });
-      }
+  auto mass_row = [&](int r, auto&& fn) {
+    if (!mass_map.empty()) {
+      const float* m = mass_map.ptr<float>(r);
+      for (int x = 0; x < img.cols; ++x) fn(x, r, static_cast<double>(m[x]));
+    } else {
+      px.for_each_row(r, [&](int x, double lum, double) { fn(x, r, dark_ink ? 1 - lum : lum); });
     }
+  };
+  auto for_each_mass = [&](auto&& fn) {
+    for (int r = 0; r < img.rows; ++r) mass_row(r, fn);
   };
   double threshold = 0;
   if (opt.threshold_kind == ThresholdKind::Value) threshold = opt.threshold;
@@ -708,15 +751,29 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   }
   out.threshold = threshold;
   std::vector<WeightedPoint>& pts = out.points.points;
-  size_t count = 0;
-  for_each_mass([&](int, int, double m) { count += m > 0 && m >= threshold; });
-  reserve_on_huge_pages(pts, count);
+  // The kept pixels in row-major order: each row's count, then each row's points in their place.
+  std::vector<size_t> first_point(img.rows + 1, 0);
+  for_row_bands(img.rows, [&](int, int y0, int y1) {
+    for (int r = y0; r < y1; ++r) {
+      size_t n = 0;
+      mass_row(r, [&](int, int, double m) { n += m > 0 && m >= threshold; });
+      first_point[r + 1] = n;
+    }
+  });
+  for (int r = 0; r < img.rows; ++r) first_point[r + 1] += first_point[r];
+  reserve_on_huge_pages(pts, first_point[img.rows]);
+  pts.resize(first_point[img.rows]);
   cv::Mat kept;
   if (opt.stroke_widths || opt.contract) kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
-  for_each_mass([&](int x, int y, double m) {
-    if (m <= 0 || m < threshold) return;
-    pts.push_back({(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0});
-    if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
+  for_row_bands(img.rows, [&](int, int y0, int y1) {
+    for (int r = y0; r < y1; ++r) {
+      size_t i = first_point[r];
+      mass_row(r, [&](int x, int y, double m) {
+        if (m <= 0 || m < threshold) return;
+        pts[i++] = {(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0};
+        if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
+      });
+    }
   });
   // The image and its mass are done with: their memory goes before the stroke maps are made.
   mass_map.release();
@@ -726,8 +783,10 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     cv::Mat ink = kept.clone(), dist;
     fill_pinholes(ink);
     dist = detail::page_distance(ink);
-    out.speck_fraction = speck_fraction(ink, dist);
+    // The speck fraction on a thread of its own meanwhile (both only read the ink and distances).
+    std::future<double> specks = std::async(std::launch::async, [&] { return speck_fraction(ink, dist); });
     assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
+    out.speck_fraction = specks.get();
     dist.release();  // before the merge's arrays
     kept.release();
     if (opt.contract && opt.merge_cell > 0 && pts.size() > opt.merge_min_points) merge_close_points(pts, opt.merge_cell * unit_len);
@@ -736,10 +795,12 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     out.mask.unit = unit_len;
     reserve_on_huge_pages(out.mask.ink, static_cast<size_t>(ink.cols) * ink.rows);
     out.mask.ink.resize(static_cast<size_t>(ink.cols) * ink.rows);
-    for (int y = 0; y < ink.rows; ++y) {
-      const uint8_t* k = ink.ptr<uint8_t>(y);
-      for (int x = 0; x < ink.cols; ++x) out.mask.ink[static_cast<size_t>(y) * ink.cols + x] = k[x] != 0;
-    }
+    for_row_bands(ink.rows, [&](int, int y0, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        const uint8_t* k = ink.ptr<uint8_t>(y);
+        for (int x = 0; x < ink.cols; ++x) out.mask.ink[static_cast<size_t>(y) * ink.cols + x] = k[x] != 0;
+      }
+    });
   }
   if (pts.empty()) {
     if (opt.threshold_kind == ThresholdKind::None) bad(name, "the image has no ink (every pixel is background)");
