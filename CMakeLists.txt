@@ -34,6 +34,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 find_package(tinyxml2 REQUIRED)
+find_package(TBB REQUIRED)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
 
 set(OTVEC_WARNINGS -Wall -Wextra)
 
@@ -67,7 +68,8 @@ target_include_directories(otvec PUBLIC
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
 target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO PkgConfig::RSVG
-                      tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+                      tinyxml2::tinyxml2 nlohmann_json::nlohmann_json TBB::tbb)
+target_compile_definitions(otvec PRIVATE CGAL_LINKED_WITH_TBB)
 target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)

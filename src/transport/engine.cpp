@@ -150,7 +150,10 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     std::vector<std::size_t> idx(samples_.size());
     std::iota(idx.begin(), idx.end(), 0);
     using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
-    CGAL::hilbert_sort(idx.begin(), idx.end(), Traits(CGAL::make_property_map(where)), CGAL::Hilbert_sort_median_policy());
+    // On TBB's threads: the same splits as one thread's, the four quarters of each of the first
+    // splits sorted side by side.
+    CGAL::hilbert_sort<CGAL::Parallel_tag>(idx.begin(), idx.end(), Traits(CGAL::make_property_map(where)),
+                                           CGAL::Hilbert_sort_median_policy());
     std::vector<Sample> sorted;
     reserve_on_huge_pages(sorted, samples_.size());
     for (std::size_t i : idx) sorted.push_back(samples_[i]);
