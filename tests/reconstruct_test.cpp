@@ -349,14 +349,16 @@ TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
 }
 
 // Simulations run on several threads, and the result is the same for any thread count, in both
-// queues and with a tolerance, a round at a time or by batches of rounds.
+// queues and with a tolerance, a round at a time or by batches of rounds, and with a T0 of grid
+// cells (the other points located by blocks on all threads).
 TEST(Reconstruct, ThreadCountDoesNotChangeTheResult) {
   auto points = sample_polyline(star_corners(6, 10, 5, {0, 0}), true, 6000);
   add_noise(points, 0.2, 13);
-  for (int mode = 0; mode < 3; ++mode) {
+  for (int mode = 0; mode < 4; ++mode) {
     ReconstructOptions o = target(mode == 0 ? 40 : 0, 7);
     if (mode >= 1) o.tolerance = 0.25;
     o.batch_rounds = mode == 2 ? 8 : 1;
+    if (mode == 3) o.init_cell = 0.5;
     std::vector<ReconstructResult> runs;
     for (unsigned t : {1u, 2u, 3u}) {
       o.threads = t;

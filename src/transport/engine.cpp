@@ -68,6 +68,10 @@ constexpr size_t kParallelMinPoints = 5000;
 // change the random picks).
 constexpr size_t kBatchRounds = 8;
 constexpr size_t kBatchMinPoints = 200000;
+// The first plans of the records are made, and the points of T0's faces found, by blocks of
+// this many records and points.
+constexpr size_t kRecordBlock = 1024;
+constexpr size_t kLocateBlock = 4096;
 // The final relocation rounds evaluate this many vertices at once (on several threads).
 constexpr size_t kRelocationBlock = 32;
 
@@ -306,7 +310,6 @@ void Engine::build_initial_triangulation() {
   } else if (const double cell = initial_cell(); cell > 0) {
     chosen = cell_representatives(cell);
   }
-  const bool subset = chosen.size() < n;
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(chosen.size() + 4);
   for (int i = 0; i < 4; ++i) sites.push_back({corners[i], i});
@@ -347,40 +350,51 @@ void Engine::build_initial_triangulation() {
 
   // The initial plan: each point of T0 on its own vertex, at cost zero (through an incident
   // edge sent to its endpoints); the others on the nearest edge of the face that holds them.
-  std::vector<char> in_t0(n, subset ? 0 : 1);
-  if (subset) for (int i : chosen) in_t0[i] = 1;
-  size_t k = 0;
-  FaceHandle hint;
+  // The points are located by blocks on all threads, each block walking from its last point's
+  // face: a point inside a face has that face whatever the walk, and one on an edge takes that
+  // edge from either of its faces (it is nearest, at distance 0), so the plan is the same.
+  std::vector<int> vertex_of(n, -1);  // the T0 vertex of a sample, or -1
+  for (size_t k = 0; k < chosen.size(); ++k) vertex_of[chosen[k]] = static_cast<int>(4 + k);
   std::vector<int> record_of(n);
-  for (size_t s = 0; s < n; ++s) {
-    if (in_t0[s]) {
-      VertexHandle v = vh_[4 + k++];
-      FaceHandle f = v->face();
-      record_of[s] = f->info()[Triangulation::cw(f->index(v))];
-      continue;
-    }
-    const Point p(samples_[s].x, samples_[s].y);
-    FaceHandle f = dt_.locate(p, hint);
-    hint = f;
-    int best = -1;
-    double best_d = kInf;
-    if (!dt_.is_infinite(f)) {
-      for (int i = 0; i < 3; ++i) {
-        const int r = f->info()[i];
-        if (r < 0 || (is_pin(records_[r].a) && is_pin(records_[r].b))) continue;
-        const double d = segment_distance2(p.x(), p.y(), pos(records_[r].a), pos(records_[r].b));
-        if (d < best_d) { best_d = d; best = r; }
+  const int blocks = static_cast<int>((n + kLocateBlock - 1) / kLocateBlock);
+  parallel_.run(blocks, [&](int b, int) {
+    FaceHandle hint;
+    const size_t end = std::min(n, (b + 1) * kLocateBlock);
+    for (size_t s = b * kLocateBlock; s < end; ++s) {
+      if (vertex_of[s] >= 0) {
+        VertexHandle v = vh_[vertex_of[s]];
+        FaceHandle f = v->face();
+        record_of[s] = f->info()[Triangulation::cw(f->index(v))];
+        continue;
       }
+      const Point p(samples_[s].x, samples_[s].y);
+      FaceHandle f = dt_.locate(p, hint);
+      hint = f;
+      int best = -1;
+      double best_d = kInf;
+      if (!dt_.is_infinite(f)) {
+        for (int i = 0; i < 3; ++i) {
+          const int r = f->info()[i];
+          if (r < 0 || (is_pin(records_[r].a) && is_pin(records_[r].b))) continue;
+          const double d = segment_distance2(p.x(), p.y(), pos(records_[r].a), pos(records_[r].b));
+          if (d < best_d) { best_d = d; best = r; }
+        }
+      }
+      if (best < 0) {
+        VertexHandle v = dt_.nearest_vertex(p);
+        FaceHandle g = v->face();
+        best = g->info()[Triangulation::cw(g->index(v))];
+      }
+      record_of[s] = best;
     }
-    if (best < 0) {
-      VertexHandle v = dt_.nearest_vertex(p);
-      FaceHandle g = v->face();
-      best = g->info()[Triangulation::cw(g->index(v))];
-    }
-    record_of[s] = best;
-  }
+  });
   lay_out_samples(record_of);
-  for (size_t r = 0; r < records_.size(); ++r) refresh_record(static_cast<int>(r));
+  // Every record's plan, by blocks of records on all threads (each plan its own record's).
+  const int record_blocks = static_cast<int>((records_.size() + kRecordBlock - 1) / kRecordBlock);
+  parallel_.run(record_blocks, [&](int b, int t) {
+    const size_t end = std::min(records_.size(), (b + 1) * kRecordBlock);
+    for (size_t r = b * kRecordBlock; r < end; ++r) refresh_record(ws_[t], static_cast<int>(r));
+  });
   stamp_.assign(nv, 0);
   changed_at_.assign(nv, 0);
   failed_at_.assign(nv, 0);
@@ -438,10 +452,10 @@ EdgePlan Engine::plan_record(Workspace& w, const EdgeRecord& rec) {
   return plan_edge(w, rec.a, rec.b, w.edge_points.data(), static_cast<int>(w.edge_points.size()));
 }
 
-void Engine::refresh_record(int r) {
+void Engine::refresh_record(Workspace& w, int r) {
   EdgeRecord& rec = records_[r];
   if (!rec.used) return;
-  const EdgePlan plan = plan_record(ws_[0], rec);
+  const EdgePlan plan = plan_record(w, rec);
   rec.squared_cost = plan.cost();
   rec.solid = plan.solid;
   rec.tolerable = tolerable(plan);

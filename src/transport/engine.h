@@ -101,7 +101,7 @@ private:
   void free_record(int r);
   void lay_out_samples(const std::vector<int>& record_of);
   void compact_samples();
-  void refresh_record(int r);
+  void refresh_record(Workspace& w, int r);
   EdgePlan plan_record(Workspace& w, const EdgeRecord& rec);
 
   // --- costs of one edge, and of a region (Sec. 2.3-2.4)
