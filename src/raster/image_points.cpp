@@ -490,7 +490,11 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
   out.resize(keyed.size());
   std::vector<size_t> next(start.begin(), start.end() - 1);
   for (const auto& k : keyed) out[next[k.first >> 32]++] = k;
-  for (size_t r = 0; r + 1 < start.size(); ++r) std::sort(out.begin() + start[r], out.begin() + start[r + 1]);
+  // Each row's pairs apart (keys are unique: any order of sorting the rows gives the same).
+  const int rows = static_cast<int>(start.size() - 1);
+  for_row_bands(rows, [&](int, int r0, int r1) {
+    for (int r = r0; r < r1; ++r) std::sort(out.begin() + start[r], out.begin() + start[r + 1]);
+  });
   keyed.swap(out);
 }
 
@@ -500,23 +504,52 @@ void sort_by_cell(std::vector<std::pair<uint64_t, uint32_t>>& keyed) {
 void merge_close_points(std::vector<WeightedPoint>& pts, double cell) {
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
   reserve_on_huge_pages(keyed, pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
-    keyed.push_back({(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)});
-  }
-  sort_by_cell(keyed);
-  std::vector<WeightedPoint> merged;
-  reserve_on_huge_pages(merged, pts.size() / 2);
-  for (size_t i = 0; i < keyed.size();) {
-    double m = 0, mx = 0, my = 0, mw = 0;
-    size_t j = i;
-    for (; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) {
-      const WeightedPoint& p = pts[keyed[j].second];
-      m += p.mass, mx += p.mass * p.x, my += p.mass * p.y, mw += p.mass * p.width;
+  keyed.resize(pts.size());
+  const int chunks = static_cast<int>(std::min<size_t>(64, pts.size()));  // of the points, as "rows"
+  for_row_bands(chunks, [&](int, int c0, int c1) {
+    const size_t end = pts.size() * c1 / chunks;
+    for (size_t i = pts.size() * c0 / chunks; i < end; ++i) {
+      const double cx = std::max(0.0, std::floor(pts[i].x / cell)), cy = std::max(0.0, std::floor(pts[i].y / cell));
+      keyed[i] = {(static_cast<uint64_t>(cy) << 32) | static_cast<uint32_t>(cx), static_cast<uint32_t>(i)};
     }
-    merged.push_back(j == i + 1 ? pts[keyed[i].second] : WeightedPoint{mx / m, my / m, m, mw / m});
-    i = j;
+  });
+  sort_by_cell(keyed);
+  // The cells by chunks of the sorted pairs, each chunk starting at a cell of its own: a chunk
+  // counts its cells, then writes its merged points in their place.
+  std::vector<size_t> from(chunks + 1, keyed.size()), cells(chunks + 1, 0);
+  for (int c = 0; c < chunks; ++c) {
+    size_t b = keyed.size() * c / chunks;
+    while (b > 0 && b < keyed.size() && keyed[b].first == keyed[b - 1].first) ++b;
+    from[c] = std::max(b, c ? from[c - 1] : 0);
   }
+  auto each_cell = [&](int c, auto&& fn) {
+    for (size_t i = from[c]; i < from[c + 1];) {
+      size_t j = i;
+      while (j < from[c + 1] && keyed[j].first == keyed[i].first) ++j;
+      fn(i, j);
+      i = j;
+    }
+  };
+  for_row_bands(chunks, [&](int, int c0, int c1) {
+    for (int c = c0; c < c1; ++c) each_cell(c, [&](size_t, size_t) { ++cells[c + 1]; });
+  });
+  for (int c = 0; c < chunks; ++c) cells[c + 1] += cells[c];
+  std::vector<WeightedPoint> merged;
+  reserve_on_huge_pages(merged, cells[chunks]);
+  merged.resize(cells[chunks]);
+  for_row_bands(chunks, [&](int, int c0, int c1) {
+    for (int c = c0; c < c1; ++c) {
+      size_t k = cells[c];
+      each_cell(c, [&](size_t i, size_t j) {
+        double m = 0, mx = 0, my = 0, mw = 0;
+        for (size_t q = i; q < j; ++q) {
+          const WeightedPoint& p = pts[keyed[q].second];
+          m += p.mass, mx += p.mass * p.x, my += p.mass * p.y, mw += p.mass * p.width;
+        }
+        merged[k++] = j == i + 1 ? pts[keyed[i].second] : WeightedPoint{mx / m, my / m, m, mw / m};
+      });
+    }
+  });
   pts.swap(merged);
 }
 

@@ -130,9 +130,15 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     if (!(p.mass > 0) || !std::isfinite(p.mass))
       throw InvalidInput("reconstruct: point " + std::to_string(i) + " has a mass that is not positive and finite");
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return points[a].x < points[b].x || (points[a].x == points[b].x && points[a].y < points[b].y);
-  });
+  {
+    // Sorted with their coordinates beside them (no indirection to the points): the comparisons
+    // are those of a sort of the indices alone, so std::sort gives the same order, ties too.
+    struct Key { double x, y; int i; };
+    std::vector<Key> keys(points.size());
+    for (size_t i = 0; i < points.size(); ++i) keys[i] = {points[i].x, points[i].y, static_cast<int>(i)};
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    for (size_t i = 0; i < keys.size(); ++i) order[i] = keys[i].i;
+  }
   reserve_on_huge_pages(samples_, points.size());
   for (int i : order) {
     const WeightedPoint& p = points[i];
