@@ -158,6 +158,17 @@ long rss_kb() {
   return resident * (sysconf(_SC_PAGESIZE) / 1024);
 }
 
+// The peak resident memory since the process began or its peak was last reset (VmHWM).
+long peak_rss_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss;
+}
+
 // Runs one reconstruction in a child process (killed after `timeout` seconds).
 Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOptions& o, bool cgal, double timeout) {
   int fd[2];
@@ -165,6 +176,9 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
+    // The child's peak starts as the parent's (Linux copies the high-water mark at fork): reset
+    // it to the memory resident now, so that the peak is this run's own.
+    if (std::ofstream clear("/proc/self/clear_refs"); clear) clear << "5";
     const long base = rss_kb();
     Run r;
     const auto t0 = Clock::now();
@@ -173,9 +187,7 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
     r.cost = res.result.cost;
     r.edges = res.result.edges.size();
     r.vertices = res.result.vertices.size();
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    r.peak_mb = std::max(0L, ru.ru_maxrss - base) / 1024.0;
+    r.peak_mb = std::max(0L, peak_rss_kb() - base) / 1024.0;
     r.ok = true;
     if (write(fd[1], &r, sizeof r) != sizeof r) _exit(1);
     _exit(0);
