@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 using namespace otvec;
 using namespace otvec::test;
@@ -32,6 +33,19 @@ void expect_same_result(const Reconstruction& a, const Reconstruction& b) {
   }
   EXPECT_EQ(a.edges.size(), b.edges.size());
   EXPECT_EQ(a.cost, b.cost);
+}
+
+// Runs with a switch that should not change the result on, then off: the two runs, after
+// checking that they made the same reconstruction with the same number of collapses.
+std::pair<ReconstructResult, ReconstructResult> on_and_off(const std::vector<WeightedPoint>& points, ReconstructOptions o,
+                                                           bool ReconstructOptions::*flag) {
+  o.*flag = true;
+  ReconstructResult on = reconstruct(points, o);
+  o.*flag = false;
+  ReconstructResult off = reconstruct(points, o);
+  expect_same_result(on.result, off.result);
+  EXPECT_EQ(on.stats.collapses, off.stats.collapses);
+  return {std::move(on), std::move(off)};
 }
 
 // Distance from each expected corner to the nearest vertex of the result.
@@ -408,13 +422,8 @@ TEST(Reconstruct, ApplyingTheSimulatedCollapseKeepsTheResult) {
     o.threads = mode == 3 ? 2 : 1;
     o.batch_rounds = mode == 3 ? 8 : 1;
     o.validate = true;
-    o.reuse_simulations = true;
-    const ReconstructResult on = reconstruct(points, o);
-    o.reuse_simulations = false;
-    const ReconstructResult off = reconstruct(points, o);
     SCOPED_TRACE(mode);
-    expect_same_result(on.result, off.result);
-    EXPECT_EQ(on.stats.collapses, off.stats.collapses) << mode;
+    const auto [on, off] = on_and_off(points, o, &ReconstructOptions::reuse_simulations);
     EXPECT_EQ(on.stats.simulations, off.stats.simulations) << mode;
     EXPECT_GT(on.stats.collapses, 100u) << mode;
   }
@@ -436,13 +445,8 @@ TEST(Reconstruct, TrimmedStencilKeepsTheResult) {
     o.lazy_updates = mode != 2;
     o.relocate_every_step = mode == 5;
     o.validate = mode < 2;
-    o.trim_stencil = true;
-    const ReconstructResult on = reconstruct(points, o);
-    o.trim_stencil = false;
-    const ReconstructResult off = reconstruct(points, o);
     SCOPED_TRACE(mode);
-    expect_same_result(on.result, off.result);
-    EXPECT_EQ(on.stats.collapses, off.stats.collapses);
+    const auto [on, off] = on_and_off(points, o, &ReconstructOptions::trim_stencil);
     EXPECT_EQ(on.stats.relocations, off.stats.relocations);
     EXPECT_GT(on.stats.collapses, 100u);
     EXPECT_LT(on.stats.simulations, off.stats.simulations);
@@ -457,13 +461,8 @@ TEST(Reconstruct, PruningByBoundsKeepsTheResult) {
   for (size_t sample : {size_t{10}, size_t{0}}) {
     ReconstructOptions o = target(30, 5);
     o.sample_size = sample;
-    o.prune_by_bounds = true;
-    const ReconstructResult on = reconstruct(points, o);
-    o.prune_by_bounds = false;
-    const ReconstructResult off = reconstruct(points, o);
     SCOPED_TRACE(sample);
-    expect_same_result(on.result, off.result);
-    EXPECT_EQ(on.stats.collapses, off.stats.collapses);
+    const auto [on, off] = on_and_off(points, o, &ReconstructOptions::prune_by_bounds);
     EXPECT_GT(on.stats.pruned, 0u);
     EXPECT_EQ(off.stats.pruned, 0u);
     EXPECT_LT(on.stats.simulations, off.stats.simulations);
