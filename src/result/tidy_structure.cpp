@@ -313,6 +313,7 @@ private:
     r_.edges.push_back(second);
     inc_[v].push_back(n);
     inc_[b].push_back(n);
+    register_edge(e);  // v may lie off the old segment (a split at the ink): e's new box too
     register_edge(n);
   }
 
