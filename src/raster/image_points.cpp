@@ -372,8 +372,9 @@ std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, const std::vecto
   return label;
 }
 
+// first_point[y]: the kept pixels (points) before row y.
 void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat& dist, double unit_len, bool contract,
-                          std::vector<WeightedPoint>& pts) {
+                          const std::vector<size_t>& first_point, std::vector<WeightedPoint>& pts) {
   const int rows = kept.rows, cols = kept.cols;
   auto D = [&](int y, int x) { return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0.f : dist.at<float>(y, x); };
   cv::Mat not_ridge(rows, cols, CV_8U, cv::Scalar(255));
@@ -418,12 +419,6 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   for (const std::vector<cv::Point>& r : band_ridge) ridge.insert(ridge.end(), r.begin(), r.end());
   const InkNumbers numbers(ink);
   const std::vector<int> label = nearest_ridge(numbers, rows, ridge);
-  // The first point of each row: the kept pixels before it.
-  std::vector<size_t> first_point(rows + 1, 0);
-  for_row_bands(rows, [&](int, int y0, int y1) {
-    for (int y = y0; y < y1; ++y) first_point[y + 1] = static_cast<size_t>(cv::countNonZero(kept.row(y)));
-  });
-  for (int y = 0; y < rows; ++y) first_point[y + 1] += first_point[y];
   for_row_bands(rows, [&](int, int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
       const uint8_t* k = kept.ptr<uint8_t>(y);
@@ -818,7 +813,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     dist = detail::page_distance(ink);
     // The speck fraction on a thread of its own meanwhile (both only read the ink and distances).
     std::future<double> specks = std::async(std::launch::async, [&] { return speck_fraction(ink, dist); });
-    assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, pts);
+    assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, first_point, pts);
     out.speck_fraction = specks.get();
     dist.release();  // before the merge's arrays
     kept.release();
