@@ -1,8 +1,8 @@
 #pragma once
-// A small pool of threads for short parallel loops: run(n, fn) calls fn(i, t) for every i in
-// [0, n), thread t (0 is the caller) taking i = t, t + T, t + 2T, ... The split depends only on
-// n and T, so that a caller that reduces results in index order gets the same answer as with
-// one thread.
+// A small pool of threads for short parallel loops: run(n, fn) calls fn(i, t) once for every i
+// in [0, n), on thread t (0 is the caller), each thread taking the next i not yet taken (so its
+// own i increase). Which thread runs which i varies from run to run: a caller must let t choose
+// nothing but a work area, and reduce the results in index order.
 
 #include <algorithm>
 #include <atomic>
@@ -42,10 +42,11 @@ public:
     fn_ = &fn;
     n_ = n;
     error_ = nullptr;
+    next_.store(0, std::memory_order_relaxed);
     pending_.store(T - 1);
     generation_.fetch_add(1);
     generation_.notify_all();
-    share(0, T);
+    share(0);
     spin_while([&] { return pending_.load(std::memory_order_relaxed) != 0; });
     for (int p = pending_.load(); p != 0; p = pending_.load()) pending_.wait(p);
     if (error_) std::rethrow_exception(error_);
@@ -68,14 +69,18 @@ private:
   }
   static constexpr std::chrono::microseconds kSpin{1000};
 
-  void share(int t, int T) {
+  // Takes indices one at a time: the tasks of a loop differ in cost (a simulation stopped at its
+  // first edge beside one planned in full), and a fixed split left one thread idle at the end.
+  void share(int t) {
     try {
-      for (int i = t; i < n_; i += T) (*fn_)(i, t);
+      for (int i = take(); i < n_; i = take()) (*fn_)(i, t);
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex_);
       if (!error_) error_ = std::current_exception();
     }
   }
+
+  int take() { return next_.fetch_add(1, std::memory_order_relaxed); }
 
   void work(int t, uint64_t seen) {
     for (;;) {
@@ -83,7 +88,7 @@ private:
       generation_.wait(seen);
       seen = generation_.load();
       if (stop_) return;
-      share(t, threads());
+      share(t);
       if (pending_.fetch_sub(1) == 1) pending_.notify_one();
     }
   }
@@ -101,6 +106,7 @@ private:
   std::vector<std::thread> workers_;
   std::atomic<uint64_t> generation_{0};
   std::atomic<int> pending_{0};
+  alignas(64) std::atomic<int> next_{0};  // the next index to take (on its own cache line)
   std::atomic<bool> stop_{false};
   const Body* fn_ = nullptr;
   int n_ = 0;
