@@ -1118,13 +1118,15 @@ void Engine::commit_relocation(Workspace& w) {
 
 // Relocates the vertices of `order` one after another (those whose last attempt failed with
 // their neighbourhood the same since left out when `skip_unchanged`; the exhaustive queue
-// touched around each move when `touch`). Blocks of them are evaluated at once on all threads
-// against the triangulation as it stands, then taken in order: one whose neighbourhood a move
-// of its block changed (or after a compaction of the pool) is evaluated again, so the moves are
-// those of one vertex at a time. Returns how many moved.
-size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue) {
+// touched around each move when `touch_queue`). With `in_blocks`, blocks of them are evaluated at once
+// on all threads against the triangulation as it stands, then taken in order: one whose
+// neighbourhood a move of its block changed (or after a compaction of the pool) is evaluated
+// again, so the moves are those of one vertex at a time. (Not for a ring: its vertices are each
+// other's neighbours, so a move voids the next one's evaluation, and on the benchmark's page the
+// rings took 0.24 s that way, 0.21 s one at a time.) Returns how many moved.
+size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue, bool in_blocks) {
   const size_t T = static_cast<size_t>(parallel_.threads());
-  const size_t block = T > 1 ? kRelocationBlock : 1;
+  const size_t block = T > 1 && in_blocks ? kRelocationBlock : 1;
   const size_t used = std::min(block, order.size());  // work areas grow to the stars they see
   if (relocation_ws_.size() < used) relocation_ws_.resize(used);
   relocation_ok_.resize(used);
@@ -1502,7 +1504,7 @@ ReconstructResult Engine::run() {
     if (exhaustive_) {
       for (int v : affected_) touch(v);  // (touch never collects)
     }
-    if (relocation_active()) relocate_in_order(ring_ids, false, exhaustive_);
+    if (relocation_active()) relocate_in_order(ring_ids, false, exhaustive_, false);
     if (opt_.validate) check_validity();
     if (!exhaustive_ && target_ > 0 && dense_.size() <= 5 * target_) switch_to_exhaustive();
     take_levels();
@@ -1514,7 +1516,7 @@ ReconstructResult Engine::run() {
   // A few rounds of relocation of every vertex at the end (each move lowers the cost).
   if (opt_.relocation_steps > 0 || opt_.relocate_every_step) {
     for (size_t round = 0; round < opt_.final_relocation_rounds; ++round)
-      if (relocate_in_order(dense_, true, false) == 0) break;
+      if (relocate_in_order(dense_, true, false, true) == 0) break;
   }
   if (opt_.progress) opt_.progress(stats_.collapses, expected);
   auto count = [&](const Workspace& w) {

@@ -125,7 +125,7 @@ private:
   // --- relocation (Sec. 3.4)
   bool evaluate_relocation(Workspace& w, int v);
   void commit_relocation(Workspace& w);
-  size_t relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue);
+  size_t relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue, bool in_blocks);
   bool optimal_position(const Workspace& w, int v, Vec2& out) const;
 
   // --- queues (Sec. 3.3, 3.6.2)
