@@ -44,6 +44,7 @@ add_library(otvec
   src/transport/transport_cost.cpp
   src/transport/triangulation.cpp
   src/transport/engine.cpp
+  src/transport/nearest_segment.cpp
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
@@ -61,6 +62,8 @@ add_library(otvec
   src/compare/drawing_cost.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
+# Its vector versions must round as the plain one does (the same results on every processor).
+set_source_files_properties(src/transport/nearest_segment.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(otvec PROPERTIES EXPORT_NAME otvec)
 target_include_directories(otvec PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -15,6 +15,7 @@ endfunction()
 
 otvec_test(point_set_test)
 otvec_test(transport_cost_test)
+target_include_directories(transport_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's nearest-segment search
 otvec_test(reconstruct_test)
 otvec_test(cgal_agreement_test CGAL::CGAL)
 otvec_test(raster_test)

@@ -1,10 +1,13 @@
 // The closed-form transport costs against brute force (thesis Sec. 2.3).
 #include "otvec/transport_cost.h"
+#include "transport/nearest_segment.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -260,4 +263,66 @@ TEST(TransportCost, RelevanceByDefinition) {
   EdgeCost c{2.0, 0.5, 0.25, 0};
   EXPECT_DOUBLE_EQ(relevance(c, 3.0), 2.0 * 9.0 / 0.75);
   EXPECT_TRUE(std::isinf(relevance(EdgeCost{1, 0, 0, 0}, 1)));
+}
+
+// The assignment's first step: every version of nearest_segments this processor runs gives the
+// plain version's bits, and the plain one the nearest segment (the first of equals).
+TEST(TransportCost, NearestSegmentsAgreeOnEveryProcessorPath) {
+  using namespace otvec::detail;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-20, 20);
+  const std::vector<NearestSegmentsVersion> versions = nearest_segments_versions();
+  int checked = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int count = trial % 13, n = (trial * 7) % 41;
+    std::vector<Segment> segs;
+    for (int i = 0; i < count; ++i) {
+      const double ax = coord(rng), ay = coord(rng);
+      // A point (zero length) now and then, and copies of earlier segments (exact ties).
+      const bool point = i % 5 == 4, copy = i % 4 == 3;
+      if (copy) { segs.push_back(segs[i - 2]); segs.back().edge = i; continue; }
+      const double ex = point ? 0 : coord(rng), ey = point ? 0 : coord(rng);
+      const double len2 = ex * ex + ey * ey;
+      segs.push_back({ax, ay, ex, ey, len2 > 0 ? 1 / len2 : 0, i});
+    }
+    std::vector<double> xs(n), ys(n);
+    for (int k = 0; k < n; ++k) {
+      // Some points on a segment's end (distance 0 to it, and maybe to another).
+      if (k % 6 == 5 && count > 0) { xs[k] = segs[k % count].ax; ys[k] = segs[k % count].ay; continue; }
+      xs[k] = coord(rng);
+      ys[k] = coord(rng);
+    }
+    std::vector<double> d0(n, -1);
+    std::vector<int64_t> s0(n, -1);
+    nearest_segments_scalar(segs.data(), count, xs.data(), ys.data(), n, d0.data(), s0.data());
+    for (int k = 0; k < n; ++k) {
+      if (count == 0) { EXPECT_TRUE(std::isinf(d0[k])); EXPECT_EQ(s0[k], 0); continue; }
+      double best = INFINITY;
+      for (const Segment& g : segs) {
+        // The distance by the foot of the perpendicular, another way round.
+        const double px = xs[k] - g.ax, py = ys[k] - g.ay, len2 = g.ex * g.ex + g.ey * g.ey;
+        const double t = len2 > 0 ? std::clamp((px * g.ex + py * g.ey) / len2, 0.0, 1.0) : 0;
+        best = std::min(best, std::hypot(px - t * g.ex, py - t * g.ey));
+      }
+      ASSERT_GE(s0[k], 0);
+      ASSERT_LT(s0[k], count);
+      EXPECT_NEAR(std::sqrt(d0[k]), best, 1e-9 * (1 + best));
+      // A copy never wins over the segment it copies.
+      EXPECT_FALSE(s0[k] % 4 == 3) << "trial " << trial << " point " << k;
+      ++checked;
+    }
+    for (const NearestSegmentsVersion& v : versions) {
+      std::vector<double> d(n, -1);
+      std::vector<int64_t> s(n, -1);
+      v.run(segs.data(), count, xs.data(), ys.data(), n, d.data(), s.data());
+      for (int k = 0; k < n; ++k) {
+        EXPECT_EQ(std::memcmp(&d[k], &d0[k], sizeof(double)), 0) << v.name << " trial " << trial << " point " << k;
+        EXPECT_EQ(s[k], s0[k]) << v.name << " trial " << trial << " point " << k;
+      }
+    }
+  }
+  EXPECT_GT(checked, 5000);
+  std::printf("versions tested:");
+  for (const NearestSegmentsVersion& v : versions) std::printf(" %s", v.name);
+  std::printf("\n");
 }

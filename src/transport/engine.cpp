@@ -34,12 +34,6 @@
 #include <stdexcept>
 #include <thread>
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
 
 namespace otvec::detail {
 using otvec::reserve_on_huge_pages;
@@ -467,72 +461,6 @@ void Engine::refresh_record(Workspace& w, int r) {
   rec.tolerable = tolerable(plan);
 }
 
-// For the points (xs[k], ys[k]), k < n: where segment g is nearer than bd[k], bd[k] becomes the
-// squared distance to it and bi[k] its index i (two points at a time where SSE2 is there; the
-// same arithmetic either way, so the same results).
-static void keep_nearer(const Workspace::SegmentData& g, int64_t i, const double* __restrict xs, const double* __restrict ys,
-                 int n, double* __restrict bd, int64_t* __restrict bi) {
-  int k = 0;
-#ifdef __SSE2__
-  const __m128d ax = _mm_set1_pd(g.ax), ay = _mm_set1_pd(g.ay), ex = _mm_set1_pd(g.ex), ey = _mm_set1_pd(g.ey);
-  const __m128d il = _mm_set1_pd(g.inv_len2), zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
-  const __m128i index = _mm_set1_epi64x(i);
-  for (; k + 2 <= n; k += 2) {
-    const __m128d qx = _mm_sub_pd(_mm_loadu_pd(xs + k), ax), qy = _mm_sub_pd(_mm_loadu_pd(ys + k), ay);
-    __m128d u = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(qx, ex), _mm_mul_pd(qy, ey)), il);
-    u = _mm_min_pd(_mm_max_pd(u, zero), one);
-    const __m128d dx = _mm_sub_pd(qx, _mm_mul_pd(u, ex)), dy = _mm_sub_pd(qy, _mm_mul_pd(u, ey));
-    const __m128d d = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
-    const __m128d old = _mm_loadu_pd(bd + k);
-    const __m128i closer = _mm_castpd_si128(_mm_cmplt_pd(d, old));
-    const __m128i was = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bi + k));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(bi + k), _mm_or_si128(_mm_and_si128(closer, index), _mm_andnot_si128(closer, was)));
-    _mm_storeu_pd(bd + k, _mm_min_pd(d, old));
-  }
-#endif
-  for (; k < n; ++k) {
-    const double qx = xs[k] - g.ax, qy = ys[k] - g.ay;
-    const double u = std::clamp((qx * g.ex + qy * g.ey) * g.inv_len2, 0.0, 1.0);
-    const double dx = qx - u * g.ex, dy = qy - u * g.ey;
-    const double d = dx * dx + dy * dy;
-    if (d < bd[k]) { bd[k] = d; bi[k] = i; }
-  }
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// keep_nearer four points at a time, for processors with AVX2 (chosen at run time). Without
-// FMA, so that every product and sum is rounded as in keep_nearer: the same results.
-__attribute__((target("avx2"))) static void keep_nearer_avx2(const Workspace::SegmentData& g, int64_t i,
-                                                            const double* __restrict xs, const double* __restrict ys,
-                                                            int n, double* __restrict bd, int64_t* __restrict bi) {
-  int k = 0;
-  const __m256d ax = _mm256_set1_pd(g.ax), ay = _mm256_set1_pd(g.ay), ex = _mm256_set1_pd(g.ex), ey = _mm256_set1_pd(g.ey);
-  const __m256d il = _mm256_set1_pd(g.inv_len2), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
-  const __m256i index = _mm256_set1_epi64x(i);
-  for (; k + 4 <= n; k += 4) {
-    const __m256d qx = _mm256_sub_pd(_mm256_loadu_pd(xs + k), ax), qy = _mm256_sub_pd(_mm256_loadu_pd(ys + k), ay);
-    __m256d u = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(qx, ex), _mm256_mul_pd(qy, ey)), il);
-    u = _mm256_min_pd(_mm256_max_pd(u, zero), one);
-    const __m256d dx = _mm256_sub_pd(qx, _mm256_mul_pd(u, ex)), dy = _mm256_sub_pd(qy, _mm256_mul_pd(u, ey));
-    const __m256d d = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-    const __m256d old = _mm256_loadu_pd(bd + k);
-    const __m256i closer = _mm256_castpd_si256(_mm256_cmp_pd(d, old, _CMP_LT_OQ));
-    const __m256i was = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bi + k));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(bi + k), _mm256_blendv_epi8(was, index, closer));
-    _mm256_storeu_pd(bd + k, _mm256_min_pd(d, old));
-  }
-  if (k < n) keep_nearer(g, i, xs + k, ys + k, n - k, bd + k, bi + k);
-}
-
-// Whether the processor has AVX2 (asked once; __builtin_cpu_init first, as a static
-// initializer may run before libgcc's own).
-static bool have_avx2() {
-  static const bool yes = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
-  return yes;
-}
-#else
-static bool have_avx2() { return false; }
-#endif
 
 // Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
 // chooses each edge's plan (second step). Returns the squared cost of the region.
@@ -575,18 +503,7 @@ bool Engine::assign_region(Workspace& w) {
   int64_t* __restrict bi = w.best_segment.data();
   const double* __restrict xs = w.collected_x.data();
   const double* __restrict ys = w.collected_y.data();
-  // Segment by segment, each point keeping the nearest so far (the first of equals): the
-  // inner loop runs over the points' coordinates side by side.
-  std::fill(bd, bd + ns, kInf);
-  std::fill(bi, bi + ns, 0);
-  const int nseg = static_cast<int>(w.segments.size());
-  if (have_avx2()) {
-#if defined(__x86_64__) && defined(__GNUC__)
-    for (int i = 0; i < nseg; ++i) keep_nearer_avx2(w.segments[i], i, xs, ys, ns, bd, bi);
-#endif
-  } else {
-    for (int i = 0; i < nseg; ++i) keep_nearer(w.segments[i], i, xs, ys, ns, bd, bi);
-  }
+  nearest_segments(w.segments.data(), static_cast<int>(w.segments.size()), xs, ys, ns, bd, bi);
   for (int k = 0; k < ns; ++k) {
     const int best = w.segments[bi[k]].edge;
     w.assign[k] = best;
@@ -629,7 +546,7 @@ double Engine::region_bound(Workspace& w) {
   const double* ys = w.collected_y.data();
   for (RegionEdge& e : w.region) { e.su = 0; e.suu = 0; e.ends = 0; }
   for (int k = 0; k < ns; ++k) {
-    const Workspace::SegmentData& g = w.segments[bi[k]];
+    const Segment& g = w.segments[bi[k]];
     RegionEdge& e = w.region[g.edge];
     const double m = samples_[w.collected[k]].m;
     const double qx = xs[k] - g.ax, qy = ys[k] - g.ay;

@@ -4,6 +4,7 @@
 
 #include "otvec/reconstruct.h"
 #include "transport/indexed_heap.h"
+#include "transport/nearest_segment.h"
 #include "transport/parallel_for.h"
 #include "transport/triangulation.h"
 
@@ -75,8 +76,7 @@ struct Workspace {
   std::vector<int> assign;                   // region edge of each collected sample
   std::vector<int> bucket;                   // collected samples grouped by region edge
   std::vector<RegionEdge> region;
-  struct SegmentData { double ax, ay, ex, ey, inv_len2; int edge; };
-  std::vector<SegmentData> segments;
+  std::vector<Segment> segments;             // assign_region: the region's edges that take points
   std::vector<NewTriangle> triangles;
   std::vector<EdgeSample> edge_samples;
   std::vector<Atom1d> atoms;
