@@ -927,7 +927,7 @@ bool Engine::apply_collapse(int src, int dst) {
       }
     throw std::logic_error("otvec: apply_collapse: a new edge is missing from the region");
   };
-  replace_star(dt_.tds(), vh_[src], w.star, w.triangles, record_for);
+  replace_star(dt_.tds(), vh_[src], w.star, w.triangles, record_for, replace_scratch_);
   for (int r : dead_records_) free_record(r);
   for (RegionEdge& e : w.region)
     if (e.record < 0) throw std::logic_error("otvec: apply_collapse: a region edge is in no triangle");

@@ -193,6 +193,7 @@ private:
   std::vector<int> affected_;
   std::vector<int> todo_;         // candidates to simulate
   std::vector<int> dead_records_;
+  ReplaceScratch replace_scratch_;  // apply_collapse's, for replace_star
   std::vector<unsigned> stamp_;
   unsigned stamp_now_ = 0;
   // Failed collapses, remembered until their vertex's neighbourhood changes: by vertex, the epoch

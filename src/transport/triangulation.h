@@ -45,12 +45,21 @@ struct NewTriangle {
   std::array<VertexHandle, 3> v;
 };
 
+// What replace_star works in (kept by the caller: no allocation per collapse once warmed up).
+struct ReplaceScratch {
+  struct Border { VertexHandle a, b; FaceHandle outside; int outside_index; int record; };
+  struct Inner { VertexHandle a, b; FaceHandle f; int i; };
+  std::vector<Border> border;      // the ring edges, with the faces outside them
+  std::vector<FaceHandle> created;
+  std::vector<Inner> open;         // new inner edges not yet matched with their twin
+};
+
 // Replaces the faces of `star` (around `center`, which is deleted) by `triangles`, which must
 // tile the same polygon. Stitches neighbours and vertex-face links. Edge records: the ring
 // edges keep theirs; `new_edge_record(a, b)` gives the record of each new inner edge.
 template <class NewEdgeRecord>
 void replace_star(Tds& tds, VertexHandle center, const Star& star, const std::vector<NewTriangle>& triangles,
-                  NewEdgeRecord&& new_edge_record);
+                  NewEdgeRecord&& new_edge_record, ReplaceScratch& scratch);
 
 } // namespace otvec::detail
 

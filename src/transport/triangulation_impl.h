@@ -8,41 +8,32 @@ namespace otvec::detail {
 
 template <class NewEdgeRecord>
 void replace_star(Tds& tds, VertexHandle center, const Star& star, const std::vector<NewTriangle>& triangles,
-                  NewEdgeRecord&& new_edge_record) {
+                  NewEdgeRecord&& new_edge_record, ReplaceScratch& scratch) {
   const size_t k = star.ring.size();
   // Outside neighbours across the ring edges, and their records.
-  struct Border {
-    VertexHandle a, b;
-    FaceHandle outside;
-    int outside_index;
-    int record;
-  };
-  std::vector<Border> border(k);
+  std::vector<ReplaceScratch::Border>& border = scratch.border;
+  border.resize(k);
   for (size_t i = 0; i < k; ++i) {
     FaceHandle f = star.faces[i];
     int c = star.at[i];
     FaceHandle o = f->neighbor(c);
     border[i] = {star.ring[i], star.ring[(i + 1) % k], o, o->index(f), f->info()[c]};
   }
-  std::vector<FaceHandle> created;
-  created.reserve(triangles.size());
+  std::vector<FaceHandle>& created = scratch.created;
+  created.clear();
   for (const NewTriangle& t : triangles) {
     FaceHandle f = tds.create_face(t.v[0], t.v[1], t.v[2]);
     f->info() = {-1, -1, -1};
     created.push_back(f);
   }
   // Inner edges, matched in pairs.
-  struct Inner {
-    VertexHandle a, b;
-    FaceHandle f;
-    int i;
-  };
-  std::vector<Inner> open;
+  std::vector<ReplaceScratch::Inner>& open = scratch.open;
+  open.clear();
   for (FaceHandle f : created) {
     for (int i = 0; i < 3; ++i) {
       VertexHandle a = f->vertex(Triangulation::ccw(i)), b = f->vertex(Triangulation::cw(i));
       bool done = false;
-      for (Border& e : border) {
+      for (ReplaceScratch::Border& e : border) {
         if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) {
           f->set_neighbor(i, e.outside);
           e.outside->set_neighbor(e.outside_index, f);
