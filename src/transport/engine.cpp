@@ -724,8 +724,13 @@ double Engine::collect_points(Workspace& w, int src) {
 // With `pending` (no bands): delta is only a lower bound of it, found before the edges are
 // planned and lowered by a margin for rounding, and `pending` keeps what complete_collapse needs.
 bool Engine::simulate_collapse(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending) {
-  if (!pending) ++w.simulations;
   collect_star(vh_[src], w.star);
+  return simulate_in_star(w, src, dst, delta, pending);
+}
+
+// simulate_collapse with src's star already in w.star (and the triangulation unchanged since).
+bool Engine::simulate_in_star(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending) {
+  if (!pending) ++w.simulations;
   const int k = static_cast<int>(w.star.ring.size());
   w.poly.resize(k);
   int j = -1;
@@ -1135,7 +1140,7 @@ void Engine::simulate_batch() {
       c.pruned = true;  // (here: known to fail)
       return;
     }
-    c.ok = simulate_collapse(ws_[t], c.src, c.dst, c.delta);
+    c.ok = simulate_in_star(ws_[t], c.src, c.dst, c.delta);  // (pick_with left src's star there)
     // A thread takes its candidates in increasing order: it keeps the first of its lowest.
     const size_t slot = (i / k) * T + t;
     if (!c.ok || !opt_.reuse_simulations) return;
@@ -1230,7 +1235,7 @@ int Engine::best_collapse(Workspace& w, int v, double& delta) {
       continue;
     }
     double d;
-    if (!simulate_collapse(w, v, u, d)) remember_failure(v, i);
+    if (!simulate_in_star(w, v, u, d)) remember_failure(v, i);  // (w.star stays v's)
     else if (d < delta) { delta = d; best = u; }
   }
   return best;

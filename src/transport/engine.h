@@ -117,6 +117,7 @@ private:
   // --- collapse (Sec. 3.3, 3.3.1)
   double collect_points(Workspace& w, int src);
   bool simulate_collapse(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending = nullptr);
+  bool simulate_in_star(Workspace& w, int src, int dst, double& delta, PendingCollapse* pending = nullptr);
   bool complete_collapse(Workspace& w, PendingCollapse& pending, double& delta);
   void simulate_candidates();
   bool make_collapsible(Workspace& w, int src, int dst);
