@@ -316,26 +316,48 @@ private:
 // 1.4 and 2.1969, as OpenCV's for L2) from the ridge pixels over the ink alone (a knight's move
 // of the mask may jump a gap of one pixel), in a forward and a backward raster scan, each ink
 // pixel taking the label of the neighbour it is nearest through. Only the ink pixels are
-// stored and visited. (OpenCV's labelled transform runs over the whole image, page included:
-// four times the work on a page of line art, and a pixel could take the axis of another stroke
-// across the page.)
-std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, const std::vector<cv::Point>& ridge) {
+// stored; a scan reads its neighbours from three rows laid out in full (this one and the two it
+// has passed), where the page is infinitely far. (OpenCV's labelled transform runs over the
+// whole image, page included: four times the work on a page of line art, and a pixel could take
+// the axis of another stroke across the page.)
+std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, int cols, const std::vector<cv::Point>& ridge) {
   constexpr float kA = 1.0f, kB = 1.4f, kC = 2.1969f;
+  constexpr float kFar = std::numeric_limits<float>::infinity();
   std::vector<int> label(ink.count(), 0);
-  std::vector<float> dist(ink.count(), std::numeric_limits<float>::infinity());
+  std::vector<float> dist(ink.count(), kFar);
   for (size_t i = 0; i < ridge.size(); ++i) {
     const uint32_t n = ink.number(ridge[i].x, ridge[i].y);
     label[n] = static_cast<int>(i) + 1;
     dist[n] = 0;
   }
+  // Three rows of distances and labels, two pixels of page on either side.
+  const int width = cols + 4;
+  std::vector<float> ring_d(3 * static_cast<size_t>(width));
+  std::vector<int> ring_l(3 * static_cast<size_t>(width));
+  const int words = ink.words();
+  // Calls fn(x, number) for the ink pixels of row y, left to right.
+  auto each_in_row = [&](int y, auto&& fn) {
+    uint32_t n = ink.first(y, 0);
+    for (int w = 0; w < words; ++w)
+      for (uint64_t bits = ink.word(y, w); bits; bits &= bits - 1) fn(64 * w + __builtin_ctzll(bits), n++);
+  };
   // One scan, rows and columns ascending (dir 1) or descending (-1), over the half of the mask
   // already passed: x - dir in this row, x - dir .. x + dir in the row before, x -+ dir two rows
   // before, x -+ 2 dir in the row before (in this order: the first of equal distances wins).
   auto scan = [&](int dir) {
-    const int words = ink.words();
+    std::fill(ring_d.begin(), ring_d.end(), kFar);
+    std::fill(ring_l.begin(), ring_l.end(), 0);
     uint32_t n = dir > 0 ? 0 : ink.count() - 1;  // the number of the pixel at hand
-    for (int y = dir > 0 ? 0 : rows - 1; y >= 0 && y < rows; y += dir) {
-      const int y1 = y - dir, y2 = y - 2 * dir;
+    for (int y = dir > 0 ? 0 : rows - 1, step = 0; y >= 0 && y < rows; y += dir, ++step) {
+      // Row y takes the place of row y - 3 dir.
+      float* d0 = ring_d.data() + static_cast<size_t>(step % 3) * width + 2;
+      int* l0 = ring_l.data() + static_cast<size_t>(step % 3) * width + 2;
+      const float* d1 = ring_d.data() + static_cast<size_t>((step + 2) % 3) * width + 2;
+      const int* l1 = ring_l.data() + static_cast<size_t>((step + 2) % 3) * width + 2;
+      const float* d2 = ring_d.data() + static_cast<size_t>((step + 1) % 3) * width + 2;
+      const int* l2 = ring_l.data() + static_cast<size_t>((step + 1) % 3) * width + 2;
+      std::fill(d0 - 2, d0 - 2 + width, kFar);
+      each_in_row(y, [&](int x, uint32_t m) { d0[x] = dist[m]; l0[x] = label[m]; });
       for (int w = dir > 0 ? 0 : words - 1; w >= 0 && w < words; w += dir) {
         uint64_t bits = ink.word(y, w);
         while (bits) {
@@ -344,25 +366,23 @@ std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, const std::vecto
           const int x = 64 * w + b;
           const uint32_t here = n;
           n += dir;
-          if (dist[here] == 0) continue;
-          float best = dist[here];
-          int lab = label[here];
-          auto take = [&](int xx, int yy, float wt) {
-            if (!ink.ink(xx, yy)) return;
-            const uint32_t m = ink.number(xx, yy);
-            const float c = dist[m] + wt;
-            if (c < best) { best = c; lab = label[m]; }
+          if (d0[x] == 0) continue;
+          float best = d0[x];
+          int lab = l0[x];
+          auto take = [&](const float* d, const int* l, int xx, float wt) {
+            const float c = d[xx] + wt;
+            if (c < best) { best = c; lab = l[xx]; }
           };
-          take(x - dir, y, kA);
-          take(x - dir, y1, kB);
-          take(x, y1, kA);
-          take(x + dir, y1, kB);
-          take(x - dir, y2, kC);
-          take(x + dir, y2, kC);
-          take(x - 2 * dir, y1, kC);
-          take(x + 2 * dir, y1, kC);
-          dist[here] = best;
-          label[here] = lab;
+          take(d0, l0, x - dir, kA);
+          take(d1, l1, x - dir, kB);
+          take(d1, l1, x, kA);
+          take(d1, l1, x + dir, kB);
+          take(d2, l2, x - dir, kC);
+          take(d2, l2, x + dir, kC);
+          take(d1, l1, x - 2 * dir, kC);
+          take(d1, l1, x + 2 * dir, kC);
+          d0[x] = dist[here] = best;
+          l0[x] = label[here] = lab;
         }
       }
     }
@@ -418,7 +438,7 @@ void assign_stroke_widths(const cv::Mat& kept, const cv::Mat& ink, const cv::Mat
   });
   for (const std::vector<cv::Point>& r : band_ridge) ridge.insert(ridge.end(), r.begin(), r.end());
   const InkNumbers numbers(ink);
-  const std::vector<int> label = nearest_ridge(numbers, rows, ridge);
+  const std::vector<int> label = nearest_ridge(numbers, rows, cols, ridge);
   for_row_bands(rows, [&](int, int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
       const uint8_t* k = kept.ptr<uint8_t>(y);
