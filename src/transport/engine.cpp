@@ -148,19 +148,18 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
   // Keep the samples in Hilbert order: the points of one edge then sit close in memory, and
   // the walks over an edge's list of points hit the cache.
   {
-    std::vector<Point> where;
-    where.reserve(samples_.size());
-    for (const Sample& s : samples_) where.emplace_back(s.x, s.y);
-    std::vector<std::size_t> idx(samples_.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Point>::type>;
+    // Each point beside its index (the sort moves them together: no look-up through an index);
+    // the comparisons, hence the order, are those of a sort of the indices.
+    std::vector<std::pair<Point, std::size_t>> where;
+    reserve_on_huge_pages(where, samples_.size());
+    for (std::size_t i = 0; i < samples_.size(); ++i) where.emplace_back(Point(samples_[i].x, samples_[i].y), i);
+    using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<std::pair<Point, std::size_t>>>;
     // On TBB's threads: the same splits as one thread's, the four quarters of each of the first
     // splits sorted side by side.
-    CGAL::hilbert_sort<CGAL::Parallel_tag>(idx.begin(), idx.end(), Traits(CGAL::make_property_map(where)),
-                                           CGAL::Hilbert_sort_median_policy());
+    CGAL::hilbert_sort<CGAL::Parallel_tag>(where.begin(), where.end(), Traits(), CGAL::Hilbert_sort_median_policy());
     std::vector<Sample> sorted;
     reserve_on_huge_pages(sorted, samples_.size());
-    for (std::size_t i : idx) sorted.push_back(samples_[i]);
+    for (const auto& w : where) sorted.push_back(samples_[w.second]);
     samples_.swap(sorted);
   }
   distinct_ = samples_.size();
