@@ -60,11 +60,13 @@ std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
 // The distance from p to segment (a, b).
 double dist_to_segment(Vec2 a, Vec2 b, Vec2 p) { return dist(p, closest_on_segment(a, b, p).first); }
 
-// Points on a uniform grid, for the points beside one edge.
+// Points on a uniform grid, for the points beside one edge: each cell's points in increasing
+// order, the cells side by side in one array (a counting sort by cell).
 struct PointGrid {
   double cell, x0, y0;
   int nx, ny;
-  std::vector<std::vector<int>> cells;
+  std::vector<uint32_t> start;  // cell c's points: index[start[c], start[c + 1])
+  std::vector<int> index_of;
   PointGrid(std::span<const WeightedPoint> pts, double c) : cell(c) {
     double x1 = -1e300, y1 = -1e300;
     x0 = y0 = 1e300;
@@ -72,8 +74,13 @@ struct PointGrid {
     if (pts.empty()) x0 = y0 = x1 = y1 = 0;
     nx = static_cast<int>((x1 - x0) / cell) + 1;
     ny = static_cast<int>((y1 - y0) / cell) + 1;
-    cells.assign(static_cast<size_t>(nx) * ny, {});
-    for (size_t i = 0; i < pts.size(); ++i) cells[index(pts[i].x, pts[i].y)].push_back(static_cast<int>(i));
+    start.assign(static_cast<size_t>(nx) * ny + 1, 0);
+    std::vector<uint32_t> at(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) ++start[(at[i] = static_cast<uint32_t>(index(pts[i].x, pts[i].y))) + 1];
+    for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    index_of.resize(pts.size());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < pts.size(); ++i) index_of[fill[at[i]]++] = static_cast<int>(i);
   }
   size_t index(double x, double y) const {
     const int i = std::clamp(static_cast<int>((x - x0) / cell), 0, nx - 1), j = std::clamp(static_cast<int>((y - y0) / cell), 0, ny - 1);
@@ -83,8 +90,10 @@ struct PointGrid {
     const int i0 = std::clamp(static_cast<int>((lo.x - x0) / cell), 0, nx - 1), i1 = std::clamp(static_cast<int>((hi.x - x0) / cell), 0, nx - 1);
     const int j0 = std::clamp(static_cast<int>((lo.y - y0) / cell), 0, ny - 1), j1 = std::clamp(static_cast<int>((hi.y - y0) / cell), 0, ny - 1);
     for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        for (int k : cells[static_cast<size_t>(j) * nx + i]) f(k);
+      for (int i = i0; i <= i1; ++i) {
+        const size_t c = static_cast<size_t>(j) * nx + i;
+        for (uint32_t k = start[c]; k < start[c + 1]; ++k) f(index_of[k]);
+      }
   }
 };
 
