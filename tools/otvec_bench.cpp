@@ -212,6 +212,59 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
   return r;
 }
 
+// The steps and defaults of `otvec page.png -o page.svg`, from the PNG file to the SVG file.
+struct PageRun {
+  bool ok = false;
+  double seconds = 0;
+  size_t kept = 0, points = 0, edges = 0;
+};
+
+PageRun run_page(const std::string& png, const std::string& svg) {
+  PageRun out;
+  const auto t0 = Clock::now();
+  otvec::RasterOptions ro = raster_defaults();
+  ro.background_radius = 30;
+  ro.merge_cell = 0.25;
+  ro.merge_min_points = 200000;
+  otvec::RasterPoints rp = otvec::read_image_points(png, ro);
+  otvec::ReconstructOptions o;
+  o.tolerance = otvec_cli::image_tolerance(rp.speck_fraction);
+  o.tangential_tolerance = 3 * o.tolerance;
+  o.component_relevance = otvec_cli::image_component_relevance(rp.speck_fraction);
+  otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
+  otvec::TidyOptions to;
+  to.min_width = 1;
+  otvec::tidy_structure(res.result, to, rp.points.points, [&rp](double x, double y) { return rp.mask.covers(x, y); });
+  otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
+  out.seconds = seconds_since(t0);
+  out.kept = rp.kept_pixels;
+  out.points = rp.points.points.size();
+  out.edges = res.result.edges.size();
+  out.ok = true;
+  return out;
+}
+
+// run_page in a child process: its memory is new to it, as for the command line (in one process
+// a second run reuses the first one's and takes about a tenth less).
+PageRun run_page_child(const std::string& png, const std::string& svg) {
+  int fd[2];
+  if (pipe(fd) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    const PageRun r = run_page(png, svg);
+    if (write(fd[1], &r, sizeof r) != sizeof r) _exit(1);
+    _exit(0);
+  }
+  close(fd[1]);
+  PageRun r;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (read(fd[0], &r, sizeof r) != sizeof r) r = {};
+  close(fd[0]);
+  return r;
+}
+
 double delaunay_seconds(const std::vector<WeightedPoint>& pts) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   std::vector<K::Point_2> p;
@@ -346,28 +399,33 @@ int main(int argc, char** argv) {
     const std::string dir = std::filesystem::temp_directory_path().string();
     const std::string png = dir + "/otvec-bench-page.png", svg = dir + "/otvec-bench-page.svg";
     cv::imwrite(png, img);
-    const auto t0 = Clock::now();
-    // The steps and defaults of `otvec page.png -o page.svg`.
+    // `reps` runs, each in a process of its own (the machine's speed drifts): the median, and
+    // the fastest and the slowest.
+    std::vector<double> times;
+    PageRun last;
+    for (int r = 0; r < std::max(1, reps); ++r) {
+      last = run_page_child(png, svg);
+      if (!last.ok) {
+        std::fprintf(stderr, "otvec-bench: the page run failed\n");
+        return 1;
+      }
+      times.push_back(last.seconds);
+    }
     otvec::RasterOptions ro = raster_defaults();
     ro.background_radius = 30;
     ro.merge_cell = 0.25;
     ro.merge_min_points = 200000;
-    otvec::RasterPoints rp = otvec::read_image_points(png, ro);
-    otvec::ReconstructOptions o;
-    o.tolerance = otvec_cli::image_tolerance(rp.speck_fraction);
-    o.tangential_tolerance = 3 * o.tolerance;
-    o.component_relevance = otvec_cli::image_component_relevance(rp.speck_fraction);
-    otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
-    otvec::TidyOptions to;
-    to.min_width = 1;
-    otvec::tidy_structure(res.result, to, rp.points.points,
-                          [&rp](double x, double y) { return rp.mask.covers(x, y); });
-    otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
-    const double total = seconds_since(t0);
-    const double dt = delaunay_seconds(rp.points.points);
-    std::printf("\npage 4000 x 3000, %zu ink pixels, %zu points after merging: PNG to SVG in %.2f s (Delaunay of "
-                "its points %.2f s, ratio %.1f); %zu edges\n", rp.kept_pixels, rp.points.points.size(), total, dt,
-                total / dt, res.result.edges.size());
+    // The floor as the rows measure it: in this process, on memory new to it, as otvec's runs
+    // get theirs (measured after a page run in the same process, on memory whose page faults
+    // that run had paid, it took 0.19 s instead of 0.28-0.35 s); the fastest of three.
+    const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, ro).points.points;
+    double dt = delaunay_seconds(page_points);
+    for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));
+    const double total = median(times);
+    std::printf("\npage 4000 x 3000, %zu ink pixels, %zu points after merging: PNG to SVG in %.2f s (median of %zu runs, "
+                "%.2f-%.2f; Delaunay of its points %.2f s, ratio %.1f); %zu edges\n", last.kept, last.points, total,
+                times.size(), *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
+                dt, total / dt, last.edges);
     std::filesystem::remove(png);
     std::filesystem::remove(svg);
   }
