@@ -212,21 +212,27 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
   return r;
 }
 
-// The steps and defaults of `otvec page.png -o page.svg`, from the PNG file to the SVG file.
+// What a run of the page gives.
 struct PageRun {
   bool ok = false;
   double seconds = 0;
   size_t kept = 0, points = 0, edges = 0;
 };
 
-PageRun run_page(const std::string& png, const std::string& svg) {
-  PageRun out;
-  const auto t0 = Clock::now();
+// The front end's options for a page, as the command line sets them.
+otvec::RasterOptions page_raster_options() {
   otvec::RasterOptions ro = raster_defaults();
   ro.background_radius = 30;
   ro.merge_cell = 0.25;
   ro.merge_min_points = 200000;
-  otvec::RasterPoints rp = otvec::read_image_points(png, ro);
+  return ro;
+}
+
+// The steps and defaults of `otvec page.png -o page.svg`, from the PNG file to the SVG file.
+PageRun run_page(const std::string& png, const std::string& svg) {
+  PageRun out;
+  const auto t0 = Clock::now();
+  otvec::RasterPoints rp = otvec::read_image_points(png, page_raster_options());
   otvec::ReconstructOptions o;
   o.tolerance = otvec_cli::image_tolerance(rp.speck_fraction);
   o.tangential_tolerance = 3 * o.tolerance;
@@ -411,14 +417,10 @@ int main(int argc, char** argv) {
       }
       times.push_back(last.seconds);
     }
-    otvec::RasterOptions ro = raster_defaults();
-    ro.background_radius = 30;
-    ro.merge_cell = 0.25;
-    ro.merge_min_points = 200000;
     // The floor as the rows measure it: in this process, on memory new to it, as otvec's runs
     // get theirs (measured after a page run in the same process, on memory whose page faults
     // that run had paid, it took 0.19 s instead of 0.28-0.35 s); the fastest of three.
-    const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, ro).points.points;
+    const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, page_raster_options()).points.points;
     double dt = delaunay_seconds(page_points);
     for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));
     const double total = median(times);
