@@ -65,7 +65,7 @@ double dist_to_segment(Vec2 a, Vec2 b, Vec2 p) { return dist(p, closest_on_segme
 struct PointGrid {
   double cell, x0, y0;
   int nx, ny;
-  std::vector<uint32_t> start;  // cell c's points: index[start[c], start[c + 1])
+  std::vector<uint32_t> start;  // cell c's points: index_of[start[c], start[c + 1])
   std::vector<int> index_of;
   PointGrid(std::span<const WeightedPoint> pts, double c) : cell(c) {
     double x1 = -1e300, y1 = -1e300;

@@ -34,7 +34,6 @@
 #include <stdexcept>
 #include <thread>
 
-
 namespace otvec::detail {
 using otvec::reserve_on_huge_pages;
 
@@ -459,7 +458,6 @@ void Engine::refresh_record(Workspace& w, int r) {
   rec.solid = plan.solid;
   rec.tolerable = tolerable(plan);
 }
-
 
 // Assigns every collected sample to its nearest edge of w.region (Sec. 2.4, first step), then
 // chooses each edge's plan (second step). Returns the squared cost of the region.
@@ -1039,11 +1037,11 @@ void Engine::commit_relocation(Workspace& w) {
 
 // Relocates the vertices of `order` one after another (those whose last attempt failed with
 // their neighbourhood the same since left out when `skip_unchanged`; the exhaustive queue
-// touched around each move when `touch_queue`). With `in_blocks`, blocks of them are evaluated at once
-// on all threads against the triangulation as it stands, then taken in order: one whose
+// touched around each move when `touch_queue`). With `in_blocks`, blocks of them are evaluated
+// at once on all threads against the triangulation as it stands, then taken in order: one whose
 // neighbourhood a move of its block changed (or after a compaction of the pool) is evaluated
 // again, so the moves are those of one vertex at a time. (Not for a ring: its vertices are each
-// other's neighbours, so a move voids the next one's evaluation, and on the benchmark's page the
+// other's neighbours, so a move voids the next one's evaluation; on the benchmark's page the
 // rings took 0.24 s that way, 0.21 s one at a time.) Returns how many moved.
 size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue, bool in_blocks) {
   const size_t T = static_cast<size_t>(parallel_.threads());

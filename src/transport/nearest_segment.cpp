@@ -17,7 +17,7 @@ namespace otvec::detail {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Point k against every segment.
+// One point against every segment.
 inline void nearest_one(const Segment* segments, int count, double x, double y, double& d, int64_t& s) {
   double best = kInf;
   int64_t at = 0;

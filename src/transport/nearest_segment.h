@@ -14,7 +14,8 @@ struct Segment {
 
 // For each point (xs[k], ys[k]), k < n: d[k] its squared distance to the nearest of the
 // segments, and s[k] that segment's index (the first of equals; 0 and infinity with no segment).
-// The same results on every processor: vector versions where it has them, same arithmetic.
+// The same results on every processor (for finite coordinates): vector versions where it has
+// them, with the same arithmetic.
 void nearest_segments(const Segment* segments, int count, const double* xs, const double* ys, int n, double* d,
                       int64_t* s);
 
