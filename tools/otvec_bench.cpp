@@ -413,6 +413,8 @@ int main(int argc, char** argv) {
       last = run_page_child(png, svg);
       if (!last.ok) {
         std::fprintf(stderr, "otvec-bench: the page run failed\n");
+        std::filesystem::remove(png);
+        std::filesystem::remove(svg);
         return 1;
       }
       times.push_back(last.seconds);
