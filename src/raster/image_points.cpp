@@ -345,8 +345,7 @@ std::vector<int> nearest_ridge(const InkNumbers& ink, int rows, int cols, const 
   // already passed: x - dir in this row, x - dir .. x + dir in the row before, x -+ dir two rows
   // before, x -+ 2 dir in the row before (in this order: the first of equal distances wins).
   auto scan = [&](int dir) {
-    std::fill(ring_d.begin(), ring_d.end(), kFar);
-    std::fill(ring_l.begin(), ring_l.end(), 0);
+    std::fill(ring_d.begin(), ring_d.end(), kFar);  // (a page pixel's label is never read)
     uint32_t n = dir > 0 ? 0 : ink.count() - 1;  // the number of the pixel at hand
     for (int y = dir > 0 ? 0 : rows - 1, step = 0; y >= 0 && y < rows; y += dir, ++step) {
       // Row y takes the place of row y - 3 dir.

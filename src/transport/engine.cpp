@@ -113,7 +113,6 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
     throw InvalidInput("reconstruct: tolerances, max_width and relevance must be >= 0, width_slack in [0, 1]");
   // Merge coincident points (sorted lexicographically), checking the input as we go.
   std::vector<int> order(points.size());
-  std::iota(order.begin(), order.end(), 0);
   for (size_t i = 0; i < points.size(); ++i) {
     const WeightedPoint& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
@@ -354,15 +353,18 @@ void Engine::build_initial_triangulation() {
   std::vector<int> vertex_of(n, -1);  // the T0 vertex of a sample, or -1
   for (size_t k = 0; k < chosen.size(); ++k) vertex_of[chosen[k]] = static_cast<int>(4 + k);
   std::vector<int> record_of(n);
+  // The record of an edge out of v (its face's edge that follows v): where a point on v goes.
+  auto spoke_record = [](VertexHandle v) {
+    FaceHandle f = v->face();
+    return f->info()[Triangulation::cw(f->index(v))];
+  };
   const int blocks = static_cast<int>((n + kLocateBlock - 1) / kLocateBlock);
   parallel_.run(blocks, [&](int b, int) {
     FaceHandle hint;
     const size_t end = std::min(n, (b + 1) * kLocateBlock);
     for (size_t s = b * kLocateBlock; s < end; ++s) {
       if (vertex_of[s] >= 0) {
-        VertexHandle v = vh_[vertex_of[s]];
-        FaceHandle f = v->face();
-        record_of[s] = f->info()[Triangulation::cw(f->index(v))];
+        record_of[s] = spoke_record(vh_[vertex_of[s]]);
         continue;
       }
       const Point p(samples_[s].x, samples_[s].y);
@@ -378,11 +380,7 @@ void Engine::build_initial_triangulation() {
           if (d < best_d) { best_d = d; best = r; }
         }
       }
-      if (best < 0) {
-        VertexHandle v = dt_.nearest_vertex(p);
-        FaceHandle g = v->face();
-        best = g->info()[Triangulation::cw(g->index(v))];
-      }
+      if (best < 0) best = spoke_record(dt_.nearest_vertex(p));
       record_of[s] = best;
     }
   });
