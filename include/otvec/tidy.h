@@ -4,8 +4,9 @@
 //! go, dangling ends that stop short of a stroke join it (T- and X-junctions), ends across a gap
 //! in the ink join each other, paths that pass over each other's ink join there, junctions
 //! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
-//! stroke width go, specks of ink become isolated vertices, and (given the ink) acute forks
-//! close where their arms meet and edges that cut across a curve are split at it. Plain data in and out.
+//! stroke width go, faint rungs joining two strokes across a speck go, specks of ink become
+//! isolated vertices, and (given the ink) acute forks close where their arms meet and edges that
+//! cut across a curve are split at it. Plain data in and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
@@ -22,7 +23,7 @@ struct TidyOptions {
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
-  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off)
+  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off, and so is the removal of small loops and faint rungs)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   bool fork = true;        //!< given the ink: an acute fork's junction moves to where its arms' courses meet (false: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
@@ -54,6 +55,7 @@ struct TidyStats {
   size_t undoubled = 0; //!< doubled chains removed
   size_t strays = 0;   //!< separate paths removed that doubled a longer stroke
   size_t loops = 0;    //!< small loops (specks ringed by edges) removed
+  size_t rungs = 0;    //!< faint chains removed that joined two strokes across a speck (small cycles)
   size_t crossed = 0;  //!< pairs of paths joined where they pass over one another's ink
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed

@@ -2,7 +2,7 @@
 // the stroke they stop short of, bridge gaps between ends, join paths that pass over each
 // other's ink without meeting, merge junctions closer than a stroke width, keep one of two
 // doubled chains, prune spurs shorter than a stroke width, close acute forks where their arms
-// meet. Every change
+// meet, drop faint rungs between two strokes. Every change
 // is checked against the edges around it (exact predicates) so that the output stays an
 // embedding.
 #include "otvec/tidy.h"
@@ -123,6 +123,7 @@ public:
   size_t merge_junctions();
   size_t close_forks();
   size_t drop_loops();
+  size_t drop_rungs();
   size_t prune_spurs();
   size_t drop_specks();
   size_t straighten(double deviation, double wiggle, bool links_only = false);
@@ -850,6 +851,67 @@ size_t Graph::drop_loops() {
   return done;
 }
 
+// Removes faint rungs: a chain between two junctions of degree 3, no longer than kFaintReach
+// stroke widths, with under kFaint of the ink per length of the strokes at its ends, that is the
+// stem of a T at both (the two other edges there within 30 degrees of a straight line) and whose
+// ends stay joined without it within 2 kFaintReach widths: a speck in the gap between two
+// strokes, or in the notch where two converge, joined to both across it (a small cycle of edges
+// with a faint side; at a split X-junction, a triangle). Its ink goes to its two ends.
+size_t Graph::drop_rungs() {
+  size_t done = 0;
+  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
+    const int a = static_cast<int>(vi);
+    for (size_t k = 0; k < inc_[a].size() && degree(a) == 3; ++k) {
+      const Walk rung = walk_from_edge(a, inc_[a][k]);
+      const int b = rung.end;
+      if (b == a || degree(a) != 3 || degree(b) != 3) continue;
+      // At each end the stroke passes straight through (the rung the stem of a T).
+      auto through = [&](int v, int own) {
+        Vec2 d[2];
+        int n = 0;
+        for (int f : inc_[v])
+          if (f != own) {
+            const Vec2 p = pos(other(f, v));
+            const double l = dist(p, pos(v));
+            if (l <= 0) return false;
+            d[n++] = {(p.x - pos(v).x) / l, (p.y - pos(v).y) / l};
+          }
+        return d[0].x * d[1].x + d[0].y * d[1].y <= -kAhead;
+      };
+      if (!through(a, rung.edges.front()) || !through(b, rung.edges.back())) continue;
+      double mass = 0, w = 0, density = 0;
+      for (int e : rung.edges) mass += edge(e).mass;
+      for (int v : {a, b})
+        for (int f : inc_[v])
+          if (std::find(rung.edges.begin(), rung.edges.end(), f) == rung.edges.end() && length(f) > 0) {
+            w = std::max(w, width(f));
+            density = std::max(density, edge(f).mass / length(f));
+          }
+      if (mass <= 0 || rung.length > kFaintReach * w || mass >= kFaint * density * rung.length) continue;
+      const std::vector<int> at_a = inc_[a], at_b = inc_[b];
+      detach(rung.edges.front(), a);
+      detach(rung.edges.back(), b);
+      const bool joined = within_reach(a, b, 2 * kFaintReach * w);
+      inc_[a] = at_a;
+      inc_[b] = at_b;
+      if (!joined) continue;
+      for (int e : rung.edges) {
+        r_.vertex_mass[b] += 0.5 * edge(e).mass;
+        edge(e).mass *= 0.5;
+        kill_edge(e, a);
+      }
+      for (int u : rung.inner) {
+        r_.vertex_mass[a] += 0.5 * r_.vertex_mass[u];
+        r_.vertex_mass[b] += 0.5 * r_.vertex_mass[u];
+        r_.vertex_mass[u] = 0;
+      }
+      ++done;
+      k = static_cast<size_t>(-1);  // a's edges changed: look again from the first
+    }
+  }
+  return done;
+}
+
 size_t Graph::merge_junctions() {
   size_t done = 0;
   for (bool again = true; again;) {
@@ -1373,6 +1435,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.spur > 0) stats.pruned = g.prune_spurs();
   if (options.fork) stats.forks = g.close_forks();
   if (options.undouble > 0) stats.loops = g.drop_loops();
+  if (options.undouble > 0) stats.rungs = g.drop_rungs();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
   if (options.straighten > 0) stats.straightened += g.straighten(options.straighten, options.wiggle, true);
   if (options.fold > 0) stats.unfolded = g.unfold();
