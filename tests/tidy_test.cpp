@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 using namespace otvec;
 using namespace otvec::test;
@@ -351,6 +352,43 @@ TEST(Tidy, FacingEndsAcrossAGapAreBridged) {
   EXPECT_EQ(with_degree(b.r, 2).size(), 2u);  // (40, 0) and (48, 0.5), joined
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, ThinShapesOpenAtATipCloseOverInkOpenStrokesStay) {
+  // A thin closed shape drawn 3 wide (a petal, 36 long and 10 across) whose outline the engine
+  // left open at one tip: its two ends 4 px apart, both running right, the tip's ink between them.
+  // Over ink the tip closes; not knowing the ink, or across paper, it stays open.
+  auto make = [](Builder& b) {
+    const double xs[] = {4, 10, 20, 30, 36}, ys[] = {4, 5, 5, 3.5, 2};
+    std::vector<int> top, bottom;
+    for (int i = 0; i < 5; ++i) top.push_back(b.vertex(xs[i], -ys[i]));
+    for (int i = 0; i < 5; ++i) bottom.push_back(b.vertex(xs[i], ys[i]));
+    const int left = b.vertex(0, 0);
+    b.edge(left, top[0], 3, 3);
+    b.edge(left, bottom[0], 3, 3);
+    for (size_t i = 0; i + 1 < top.size(); ++i) {
+      b.edge(top[i], top[i + 1], 3, 3);
+      b.edge(bottom[i], bottom[i + 1], 3, 3);
+    }
+  };
+  auto ink = [](double x, double y) { return x >= -2 && x <= 40 && std::abs(y) <= 6.5; };
+  auto paper_at_tip = [&](double x, double y) { return ink(x, y) && !(x > 35 && std::abs(y) < 1); };
+  Builder b;
+  make(b);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  o.curve_offset = 0;
+  EXPECT_EQ(tidy_structure(b.r, o, {}, ink).bridged, 1u);
+  EXPECT_TRUE(with_degree(b.r, 1).empty());  // closed
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  for (const auto& on_ink : {std::function<bool(double, double)>{}, std::function<bool(double, double)>(paper_at_tip)}) {
+    Builder c;
+    make(c);
+    EXPECT_EQ(tidy_structure(c.r, o, {}, on_ink).bridged, 0u);
+    EXPECT_EQ(with_degree(c.r, 1).size(), 2u);
+  }
 }
 
 TEST(Tidy, CornerLostInAGapIsRebuilt) {

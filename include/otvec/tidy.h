@@ -21,7 +21,7 @@ struct TidyOptions {
   double snap_ink = 4.0;   //!< ... or this far, given where the ink lies, when the join runs over ink all the way (a stroke stopping short inside a junction's blob)
   double snap_ink_max = 30; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
-  double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, are joined (0: off)
+  double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, or (given the ink) the two ends of one long chain running the same way over ink between them, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
   double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off, and so is the removal of small loops and faint rungs)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)

@@ -487,13 +487,16 @@ size_t Graph::snap_ends() {
 
 // Joins pairs of dangling ends across a gap in the ink: two ends facing each other (each within
 // 30 degrees of the other's direction) by one edge, two ends whose directions meet ahead of both
-// (a corner lost in the gap) by two edges through the meeting point. Shortest bridges first, each
-// end once; the new edges carry no ink.
+// (a corner lost in the gap) by two edges through the meeting point, the two ends of one long
+// chain running the same way with ink between them (a thin closed shape, a petal, left open at
+// its tip) by one edge. Shortest bridges first, each end once; the new edges carry no ink.
 size_t Graph::bridge_ends() {
   struct End {
     int v;
     Vec2 p, dir;
     double w;
+    int other_end;  // the vertex where its chain ends (the chain's other end when of degree 1)
+    double chain;   // the chain's length
   };
   std::vector<End> ends;
   for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
@@ -507,10 +510,11 @@ size_t Graph::bridge_ends() {
     const Vec2 p = pos(v), q = pos(walk.end);
     const double len = dist(p, q);
     if (len <= 0 || walk.end == v) continue;
-    ends.push_back({v, p, {(p.x - q.x) / len, (p.y - q.y) / len}, w});
+    const Walk whole = walk_from(v);
+    ends.push_back({v, p, {(p.x - q.x) / len, (p.y - q.y) / len}, w, whole.end, whole.length});
   }
   std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.p.x < b.p.x; });
-  enum class Kind { link, corner, merge };
+  enum class Kind { link, corner, merge, tip };
   struct Bridge {
     double length;
     int i, j;
@@ -539,6 +543,14 @@ size_t Graph::bridge_ends() {
         bridges.push_back({gap, ii, jj, Kind::merge, {0.5 * (e1.p.x + e2.p.x), 0.5 * (e1.p.y + e2.p.y)}});
         continue;
       }
+      // The two ends of one chain at least 4 reaches long, within 60 degrees of the same way,
+      // the ink between them (the sides of a thin closed shape meeting at a tip left open): a
+      // link closes it.
+      if (e1.other_end == e2.v && e1.chain >= 4 * reach && e1.dir.x * e2.dir.x + e1.dir.y * e2.dir.y >= kForkCos &&
+          over_ink(e1.p, e2.p)) {
+        bridges.push_back({gap, ii, jj, Kind::tip, {}});
+        continue;
+      }
       // Where the two directions meet: e1.p + s e1.dir = e2.p + t e2.dir, s and t ahead of both.
       const double det = e1.dir.x * -e2.dir.y + e2.dir.x * e1.dir.y;
       if (std::abs(det) < kCornerSine) continue;  // near parallel: no corner
@@ -557,10 +569,10 @@ size_t Graph::bridge_ends() {
     if (degree(e1.v) != 1 || degree(e2.v) != 1) continue;
     // A short open chain would close on itself.
     const Walk own = walk_from(e1.v, 4 * b.length);
-    if (own.end == e2.v) continue;
+    if (own.end == e2.v && b.kind != Kind::tip) continue;
     const int f1 = inc_[e1.v][0], f2 = inc_[e2.v][0];
     const double w = 0.5 * (edge(f1).width + edge(f2).width);
-    if (b.kind == Kind::link) {
+    if (b.kind == Kind::link || b.kind == Kind::tip) {
       if (crosses(e1.p, e2.p, e1.v, e2.v, {})) continue;
       add_link(e1.v, e2.v, w);
     } else if (b.kind == Kind::corner) {
