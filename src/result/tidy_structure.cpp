@@ -254,8 +254,8 @@ private:
     return w;
   }
 
-  // Is vertex `to` within path length `reach` of vertex `from` along the edges?
-  bool within_reach(int from, int to, double reach) const {
+  // Is vertex `to` within path length `reach` of vertex `from` along the edges (but `skip`)?
+  bool within_reach(int from, int to, double reach, int skip = -1) const {
     std::vector<std::pair<int, double>> seen{{from, 0.0}};  // few vertices: a short list
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -271,6 +271,7 @@ private:
       if (v == to) return true;
       if (d > *known(v)) continue;
       for (int e : inc_[v]) {
+        if (e == skip) continue;
         const int u = other(e, v);
         const double du = d + length(e);
         if (du > reach) continue;
@@ -281,6 +282,16 @@ private:
       }
     }
     return false;
+  }
+
+  // The stroke at v beside its edge `own`: its other edges' largest width and ink per length,
+  // into w and density where larger.
+  void stroke_beside(int v, int own, double& w, double& density) const {
+    for (int f : inc_[v])
+      if (f != own && length(f) > 0) {
+        w = std::max(w, width(f));
+        density = std::max(density, edge(f).mass / length(f));
+      }
   }
 
   // Is the chain `walk`, from an end to a junction, a spur to prune?
@@ -893,20 +904,11 @@ size_t Graph::drop_rungs() {
       if (!through(a, rung.edges.front()) || !through(b, rung.edges.back())) continue;
       double mass = 0, w = 0, density = 0;
       for (int e : rung.edges) mass += edge(e).mass;
-      for (int v : {a, b})
-        for (int f : inc_[v])
-          if (std::find(rung.edges.begin(), rung.edges.end(), f) == rung.edges.end() && length(f) > 0) {
-            w = std::max(w, width(f));
-            density = std::max(density, edge(f).mass / length(f));
-          }
+      stroke_beside(a, rung.edges.front(), w, density);
+      stroke_beside(b, rung.edges.back(), w, density);
       if (mass <= 0 || rung.length > kFaintReach * w || mass >= kFaint * density * rung.length) continue;
-      const std::vector<int> at_a = inc_[a], at_b = inc_[b];
-      detach(rung.edges.front(), a);
-      detach(rung.edges.back(), b);
-      const bool joined = within_reach(a, b, 2 * kFaintReach * w);
-      inc_[a] = at_a;
-      inc_[b] = at_b;
-      if (!joined) continue;
+      // Joined without it: from a, not through its first edge (its inner vertices lead nowhere else).
+      if (!within_reach(a, b, 2 * kFaintReach * w, rung.edges.front())) continue;
       for (int e : rung.edges) {
         r_.vertex_mass[b] += 0.5 * edge(e).mass;
         edge(e).mass *= 0.5;
@@ -1110,11 +1112,7 @@ bool Graph::is_spur(const Walk& walk) const {
   const int cur = walk.end, prev = walk.last_edge;
   if (degree(cur) < 3) return false;
   double w = 0, density = 0, mass = 0;
-  for (int f : inc_[cur])
-    if (f != prev && length(f) > 0) {
-      w = std::max(w, width(f));
-      density = std::max(density, edge(f).mass / length(f));
-    }
+  stroke_beside(cur, prev, w, density);
   double area = 0;  // of the chain's stroke: length x width
   for (int e : walk.edges) mass += edge(e).mass, area += inked(e) ? length(e) * width(e) : 0;
   // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
