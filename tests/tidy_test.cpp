@@ -391,6 +391,53 @@ TEST(Tidy, ThinShapesOpenAtATipCloseOverInkOpenStrokesStay) {
   }
 }
 
+TEST(Tidy, LightLinesStopAtADarkerStrokeAndCrossItOnlyWhereTheyGoOn) {
+  // Hatching: light lines (2 wide, darkness 0.5) between two dark strokes (6 wide, darkness 1):
+  // a shaft at x = 0 and an outline at x = 20. At y = 0 a line crosses the shaft (a piece on
+  // each side, both stopping 4 px short of it) and stops 6 px short of the outline (a chain short and faint enough to be a spur once the X is made); at y = 20 a
+  // line comes from the left only and stops short of the shaft; at y = -20 a dark line (a
+  // stroke like the others) runs from the shaft to short of the outline.
+  auto make = [](Builder& b) {
+    b.edge(b.vertex(0, -40), b.vertex(0, 40), 6, 6);
+    b.edge(b.vertex(20, -40), b.vertex(20, 40), 6, 6);
+    b.edge(b.vertex(-30, 0), b.vertex(-4, 0), 2, 0.8);
+    b.edge(b.vertex(14, 0.5), b.vertex(4, 0.5), 2, 0.8);
+    b.edge(b.vertex(-30, 20), b.vertex(-4, 20), 2, 0.8);
+    b.edge(b.vertex(4, -20), b.vertex(14, -20), 6, 6);
+  };
+  auto darkness = [](double x, double y) {
+    if (std::abs(x) <= 3 || std::abs(x - 20) <= 3) return std::abs(y) <= 40 ? 1.0 : 0.0;
+    if (x > 3 && x < 17 && std::abs(y + 20) <= 3) return 1.0;
+    if (x >= -31 && x < 17 && (std::abs(y - 0.25) <= 1.25 || std::abs(y - 20) <= 1)) return 0.5;
+    return 0.0;
+  };
+  auto ink = [&](double x, double y) { return darkness(x, y) > 0; };
+  auto near = [](const std::vector<Vec2>& pts, double x, double y, double r) {
+    return std::any_of(pts.begin(), pts.end(), [&](const Vec2& p) { return std::hypot(p.x - x, p.y - y) <= r; });
+  };
+  TidyOptions o;
+  o.straighten = 0;
+  o.curve_offset = 0;
+  Builder b;
+  make(b);
+  const double mass = mass_of(b.r);
+  tidy_structure(b.r, o, {}, ink, darkness);
+  EXPECT_TRUE(near(with_degree(b.r, 4), 0, 0.25, 1.5));  // the line crossing the shaft: an X
+  const auto ends = with_degree(b.r, 1);
+  EXPECT_TRUE(near(ends, 17, 0.5, 0.5));   // its right piece (no spur, though faint) ends at the outline's edge
+  EXPECT_TRUE(near(ends, -3, 20, 0.5));    // the line from one side ends at the shaft's edge
+  EXPECT_TRUE(near(with_degree(b.r, 3), 20, -20, 1e-6));  // the dark line joins the outline (a T)
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  // Not knowing the darkness, the light lines join the strokes they stop at, as any line does.
+  Builder c;
+  make(c);
+  tidy_structure(c.r, o, {}, ink);
+  const auto ends_c = with_degree(c.r, 1);
+  EXPECT_FALSE(near(ends_c, 17, 0.5, 4));
+  EXPECT_FALSE(near(ends_c, -4, 20, 2));
+}
+
 TEST(Tidy, CornerLostInAGapIsRebuilt) {
   // An L whose corner is missing: the legs stop 8 and 6 px short of where they meet at (0, 0).
   Builder b;

@@ -240,7 +240,8 @@ PageRun run_page(const std::string& png, const std::string& svg) {
   otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
   otvec::TidyOptions to;
   to.min_width = 1;
-  otvec::tidy_structure(res.result, to, rp.points.points, [&rp](double x, double y) { return rp.mask.covers(x, y); });
+  otvec::tidy_structure(res.result, to, rp.points.points, [&rp](double x, double y) { return rp.mask.covers(x, y); },
+                        [&rp](double x, double y) { return rp.mask.darkness(x, y); });
   otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
   out.seconds = seconds_since(t0);
   out.kept = rp.kept_pixels;

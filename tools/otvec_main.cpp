@@ -274,9 +274,11 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     std::span<const otvec::WeightedPoint> ink;
     if (image) ink = input.points;
     std::function<bool(double, double)> on_ink;
+    std::function<double(double, double)> darkness;
     if (mask.width > 0) on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
-    tidied = otvec::tidy_structure(res.result, to, ink, on_ink);
-    for (auto& level : res.levels) otvec::tidy_structure(level, to, ink, on_ink);
+    if (mask.width > 0) darkness = [&mask](double x, double y) { return mask.darkness(x, y); };
+    tidied = otvec::tidy_structure(res.result, to, ink, on_ink, darkness);
+    for (auto& level : res.levels) otvec::tidy_structure(level, to, ink, on_ink, darkness);
   }
   const auto t2 = Clock::now();
 
@@ -351,7 +353,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
   j["pruned_by_bounds"] = res.stats.pruned;
-  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"rungs", tidied.rungs}, {"pruned", tidied.pruned}, {"forks", tidied.forks}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
+  if (tidy) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"light", tidied.light}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"rungs", tidied.rungs}, {"pruned", tidied.pruned}, {"forks", tidied.forks}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},

@@ -1,6 +1,6 @@
 #pragma once
 //! \file ink_mask.h
-//! Which pixels of an image are ink: a plain bitmap.
+//! Which pixels of an image are ink, and how dark: a plain byte map.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -13,16 +13,22 @@ namespace otvec {
 struct InkMask {
   int width = 0;                //!< columns
   int height = 0;               //!< rows
-  std::vector<uint8_t> ink;     //!< row-major, 1 for ink, 0 for background
+  std::vector<uint8_t> ink;     //!< row-major: 0 for background, else the ink's darkness, 1 (faintest or not known) to 255 (full)
   double unit = 1;              //!< a pixel's side in the frame's units (1 / the image's scale)
 
   //! Number of ink pixels.
-  size_t count() const { return static_cast<size_t>(std::count(ink.begin(), ink.end(), uint8_t{1})); }
+  size_t count() const { return ink.size() - static_cast<size_t>(std::count(ink.begin(), ink.end(), uint8_t{0})); }
   //! True when the pixel under frame point (x, y) is ink.
   bool covers(double x, double y) const {
     const double cx = std::floor(x / unit), cy = std::floor(y / unit);
     if (!(cx >= 0 && cy >= 0 && cx < width && cy < height)) return false;
     return ink[static_cast<size_t>(cy) * width + static_cast<size_t>(cx)] != 0;
+  }
+  //! The darkness of the pixel under frame point (x, y) in [0, 1] (0: background).
+  double darkness(double x, double y) const {
+    const double cx = std::floor(x / unit), cy = std::floor(y / unit);
+    if (!(cx >= 0 && cy >= 0 && cx < width && cy < height)) return 0;
+    return ink[static_cast<size_t>(cy) * width + static_cast<size_t>(cx)] / 255.0;
   }
 };
 

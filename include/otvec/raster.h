@@ -64,7 +64,7 @@ struct RasterPoints {
   bool inverted = false;    //!< true when light tones were taken as ink
   size_t kept_pixels = 0;   //!< pixels above the threshold, before max_points
   double speck_fraction = 0; //!< with stroke widths: share of kept pixels in specks (blobs no longer than twice their width)
-  InkMask mask;             //!< with stroke widths: the kept pixels, pinholes filled
+  InkMask mask;             //!< with stroke widths: the kept pixels with their darkness (their mass before pixel area), pinholes filled
 };
 
 //! \brief Reads an image file (any format OpenCV reads: PNG, JPEG, TIFF, BMP, PGM/PPM, WebP;

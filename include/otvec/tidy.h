@@ -50,6 +50,7 @@ struct TidyOptions {
 //! What tidy_structure() changed.
 struct TidyStats {
   size_t snapped = 0;  //!< dangling ends joined to an edge
+  size_t light = 0;    //!< ends of light lines (hatching) left at the darker stroke they stop at
   size_t hooks = 0;    //!< hooked end edges removed
   size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
   size_t undoubled = 0; //!< doubled chains removed
@@ -72,7 +73,10 @@ struct TidyStats {
 //! change is made that would make two edges cross. `cost` and its parts stay the engine's.
 //! \param ink the points `r` was made from, for following curves (empty: that step is skipped)
 //! \param on_ink where the ink lies: true at a point over ink (empty: not known)
+//! \param darkness the ink's darkness at a point, in [0, 1] (empty: not known); a line lighter than
+//!        the stroke it stops at (hatching) then joins it only where another goes on across it
 TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {},
-                         const std::function<bool(double, double)>& on_ink = {});
+                         const std::function<bool(double, double)>& on_ink = {},
+                         const std::function<double(double, double)>& darkness = {});
 
 } // namespace otvec

@@ -811,14 +811,25 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   reserve_on_huge_pages(pts, first_point[img.rows]);
   pts.resize(first_point[img.rows]);
   cv::Mat kept;
-  if (opt.stroke_widths || opt.contract) kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
+  if (opt.stroke_widths || opt.contract) {
+    kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
+    // The mask of the ink, with each kept pixel's darkness (1 to 255) meanwhile.
+    out.mask.width = img.cols;
+    out.mask.height = img.rows;
+    out.mask.unit = unit_len;
+    reserve_on_huge_pages(out.mask.ink, static_cast<size_t>(img.cols) * img.rows);
+    out.mask.ink.resize(static_cast<size_t>(img.cols) * img.rows);
+  }
   for_row_bands(img.rows, [&](int, int y0, int y1) {
     for (int r = y0; r < y1; ++r) {
       size_t i = first_point[r];
       mass_row(r, [&](int x, int y, double m) {
         if (m <= 0 || m < threshold) return;
         pts[i++] = {(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0};
-        if (!kept.empty()) kept.at<uint8_t>(y, x) = 255;
+        if (!kept.empty()) {
+          kept.at<uint8_t>(y, x) = 255;
+          out.mask.ink[static_cast<size_t>(y) * img.cols + x] = static_cast<uint8_t>(1 + std::lround(std::min(m, 1.0) * 254));
+        }
       });
     }
   });
@@ -837,15 +848,13 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     dist.release();  // before the merge's arrays
     kept.release();
     if (opt.contract && opt.merge_cell > 0 && pts.size() > opt.merge_min_points) merge_close_points(pts, opt.merge_cell * unit_len);
-    out.mask.width = ink.cols;
-    out.mask.height = ink.rows;
-    out.mask.unit = unit_len;
-    reserve_on_huge_pages(out.mask.ink, static_cast<size_t>(ink.cols) * ink.rows);
-    out.mask.ink.resize(static_cast<size_t>(ink.cols) * ink.rows);
+    // Filled pinholes are ink of unknown darkness.
     for_row_bands(ink.rows, [&](int, int y0, int y1) {
       for (int y = y0; y < y1; ++y) {
         const uint8_t* k = ink.ptr<uint8_t>(y);
-        for (int x = 0; x < ink.cols; ++x) out.mask.ink[static_cast<size_t>(y) * ink.cols + x] = k[x] != 0;
+        uint8_t* d = out.mask.ink.data() + static_cast<size_t>(y) * ink.cols;
+        for (int x = 0; x < ink.cols; ++x)
+          if (k[x] != 0 && d[x] == 0) d[x] = 1;
       }
     });
   }

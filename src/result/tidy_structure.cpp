@@ -30,6 +30,10 @@ constexpr double kTouch = 0.2;      // an end this many of its widths from an ed
 constexpr double kTouchMax = 2.0;   // ... and at most this many input units (a wide stroke says little)
 constexpr double kFaint = 0.5;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
+constexpr double kLight = 0.7;      // a line whose ink is under this share of a stroke's darkness is lighter than it
+constexpr double kLightChain = 10;  // ... its darkness read over this many of its widths from its end
+constexpr double kAcross = 1.5;     // two light lines stopping at a stroke this many of its widths apart cross it
+constexpr double kLine = 4;         // a light line left ending at a stroke, this many of its widths long, is no speck
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
 constexpr double kCrossReach = 4;  // two vertices this many stroke widths apart along the edges are on one path
 constexpr double kForkCos = 0.5;    // two arms' courses within 60 degrees of each other make an acute fork
@@ -99,8 +103,9 @@ struct PointGrid {
 
 class Graph {
 public:
-  Graph(Reconstruction& r, const TidyOptions& o, const std::function<bool(double, double)>& on_ink)
-      : r_(r), o_(o), on_ink_(on_ink), inc_(r.vertices.size()) {
+  Graph(Reconstruction& r, const TidyOptions& o, const std::function<bool(double, double)>& on_ink,
+        const std::function<double(double, double)>& darkness)
+      : r_(r), o_(o), on_ink_(on_ink), darkness_(darkness), inc_(r.vertices.size()), light_end_(r.vertices.size(), 0) {
     for (size_t e = 0; e < r.edges.size(); ++e) {
       inc_[r.edges[e].a].push_back(static_cast<int>(e));
       inc_[r.edges[e].b].push_back(static_cast<int>(e));
@@ -115,6 +120,7 @@ public:
   }
 
   size_t snap_ends();
+  size_t light_ends() const { return static_cast<size_t>(std::count(light_end_.begin(), light_end_.end(), 1)); }
   size_t bridge_ends();
   size_t join_crossings();
   size_t trim_hooks();
@@ -295,7 +301,7 @@ private:
   }
 
   // Is the chain `walk`, from an end to a junction, a spur to prune?
-  bool is_spur(const Walk& walk) const;
+  bool is_spur(const Walk& walk, int from = -1) const;
 
   // A new edge from a to b that carries no ink of its own (a join across a gap or a crossing).
   void add_link(int a, int b, double width) {
@@ -315,6 +321,7 @@ private:
     r_.vertices.push_back(p);
     r_.vertex_mass.push_back(0);
     inc_.emplace_back();
+    light_end_.push_back(0);
     return static_cast<int>(r_.vertices.size()) - 1;
   }
 
@@ -416,10 +423,28 @@ private:
     return on_ink_ && each_half_unit(p, q, true, [&](double x, double y) { return on_ink_(x, y); });
   }
 
+  // The darkness of the ink along the middle of edge e (the 80th percentile of its samples
+  // every half unit from 20% to 80% of its length): its stroke's core. 0 when not known.
+  double core_darkness(int e) const {
+    if (!darkness_) return 0;
+    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+    const Vec2 p{a.x + 0.2 * (b.x - a.x), a.y + 0.2 * (b.y - a.y)}, q{a.x + 0.8 * (b.x - a.x), a.y + 0.8 * (b.y - a.y)};
+    std::vector<double> d;
+    each_half_unit(p, q, true, [&](double x, double y) {
+      d.push_back(darkness_(x, y));
+      return true;
+    });
+    const auto k = d.begin() + static_cast<std::ptrdiff_t>(0.8 * static_cast<double>(d.size() - 1));
+    std::nth_element(d.begin(), k, d.end());
+    return *k;
+  }
+
   Reconstruction& r_;
   const TidyOptions& o_;
   const std::function<bool(double, double)>& on_ink_;
+  const std::function<double(double, double)>& darkness_;
   std::vector<std::vector<int>> inc_;
+  std::vector<char> light_end_;  // ends of light lines that snap_ends() left at the darker stroke they stop at
   std::unordered_map<long long, std::vector<int>> cells_;
   double max_width_ = 0, x0_ = 0, y0_ = 0, cell_ = 1;
 };
@@ -427,6 +452,8 @@ private:
 size_t Graph::snap_ends() {
   size_t done = 0;
   const size_t nv = r_.vertices.size();
+  int found = -1;      // the edge of the last join found, and the point there
+  Vec2 found_at{};
   // Each dangling end's join, found (commit false: its length) or made (commit true).
   auto snap = [&](int v, bool commit) -> double {
     constexpr double kNone = std::numeric_limits<double>::infinity();
@@ -459,6 +486,18 @@ size_t Graph::snap_ends() {
       best = e, best_d = d, best_t = t, best_p = p;
     }
     if (best < 0) return kNone;
+    found = best;
+    found_at = best_p;
+    if (commit && light_end_[v]) {
+      // A light line stopping at a darker stroke: its end goes on over the ink to the stroke's edge.
+      const double ahead = (best_p.x - pv.x) * dir.x + (best_p.y - pv.y) * dir.y - 0.5 * width(best);
+      const Vec2 q{pv.x + ahead * dir.x, pv.y + ahead * dir.y};
+      if (ahead > 0 && over_ink(pv, q) && !crosses(pu, q, u, v, {ev})) {
+        r_.vertices[v] = q;
+        register_edge(ev);
+      }
+      return kNone;
+    }
     // A spur (a speck pulled onto the stroke, pruned later) does not reach across paper.
     if (o_.spur > 0 && !over_ink(pv, best_p) && is_spur(walk_from(v))) return kNone;
     const ResultEdge g = edge(best);
@@ -486,10 +525,35 @@ size_t Graph::snap_ends() {
   };
   // Shortest joins first: a far join made first must not block a nearer one by crossing it.
   std::vector<std::pair<double, int>> order;
-  for (size_t v = 0; v < nv; ++v) {
-    if (degree(static_cast<int>(v)) != 1) continue;
+  struct Join {
+    int v, e;
+    Vec2 at;
+  };
+  std::vector<Join> light;  // ends of lines lighter than the stroke they would join
+  for (size_t vi = 0; vi < nv; ++vi) {
+    const int v = static_cast<int>(vi);
+    if (degree(v) != 1) continue;
     // Those with no join now come last, in their order: one may appear (a link made before).
-    order.push_back({snap(static_cast<int>(v), false), static_cast<int>(v)});
+    found = -1;
+    const double d = snap(v, false);
+    order.push_back({d, v});
+    if (!darkness_ || !std::isfinite(d) || found < 0) continue;
+    double own = 0;
+    for (int e : walk_from(v, kLightChain * width(inc_[v][0])).edges)
+      if (inked(e)) own = std::max(own, core_darkness(e));
+    if (own > 0 && own < kLight * core_darkness(found)) light.push_back({v, found, found_at});
+  }
+  // A light line (hatching, shading) stopping at a darker stroke joins it only where another
+  // light line goes on across it (the two then make an X); elsewhere it ends there.
+  auto side = [&](int e, Vec2 q) {
+    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+    return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+  };
+  for (const Join& f : light) {
+    bool across = false;
+    for (const Join& g : light)
+      across = across || (g.v != f.v && dist(g.at, f.at) <= kAcross * width(f.e) && side(f.e, pos(g.v)) * side(f.e, pos(f.v)) < 0);
+    light_end_[f.v] = !across;
   }
   std::sort(order.begin(), order.end());
   for (const auto& [d, v] : order) snap(v, true);
@@ -1108,7 +1172,7 @@ size_t Graph::close_forks() {
   return done;
 }
 
-bool Graph::is_spur(const Walk& walk) const {
+bool Graph::is_spur(const Walk& walk, int from) const {
   const int cur = walk.end, prev = walk.last_edge;
   if (degree(cur) < 3) return false;
   double w = 0, density = 0, mass = 0;
@@ -1116,9 +1180,11 @@ bool Graph::is_spur(const Walk& walk) const {
   double area = 0;  // of the chain's stroke: length x width
   for (int e : walk.edges) mass += edge(e).mass, area += inked(e) ? length(e) * width(e) : 0;
   // A spur: shorter than the stroke is wide, or a faint branch (a speck pulled onto the line)
-  // with far less ink per length than the stroke it hangs from.
+  // with far less ink per length than the stroke it hangs from, unless its free end (`from`) is
+  // a light line's that stops at a darker stroke (a hatching line: it has two ends).
   const bool short_spur = walk.length <= o_.spur * w;
-  const bool faint_spur = walk.length <= kFaintReach * w && mass < kFaint * density * walk.length;
+  const bool faint_spur = walk.length <= kFaintReach * w && mass < kFaint * density * walk.length &&
+                          !(from >= 0 && light_end_[from]);
   // A branch whose ink covers little of its own stroke: a chain of specks, any length.
   const bool sparse_spur = mass < kSparse * area;
   return short_spur || faint_spur || sparse_spur;
@@ -1132,7 +1198,7 @@ size_t Graph::prune_spurs() {
     if (degree(v) != 1) continue;
     // Walk to the first vertex that is not of degree 2.
     const Walk walk = walk_from(v);
-    if (!is_spur(walk)) continue;
+    if (!is_spur(walk, v)) continue;
     for (int e : walk.edges) kill_edge(e, walk.end);
     std::vector<int> verts = walk.inner;
     verts.push_back(v);
@@ -1382,7 +1448,13 @@ size_t Graph::drop_specks() {
     }
     double area = 0;
     for (int e : edges) area += inked(e) ? length(e) * width(e) : 0;
-    if (mass >= least && mass >= kSparse * area) continue;
+    // A light line left ending at a darker stroke (snap_ends) is a line, however faint, when it
+    // is kLine of its own widths long.
+    double len = 0, inked_len = 0;
+    for (int e : edges) len += length(e), inked_len += inked(e) ? length(e) : 0;
+    bool line = false;
+    for (int v : verts) line = line || (light_end_[v] && inked_len > 0 && len >= kLine * area / inked_len);
+    if ((mass >= least || line) && mass >= kSparse * area) continue;
     // A speck: one isolated vertex with all its mass, at its centre of mass.
     for (int e : edges) kill_edge(e, verts[0]);
     for (int v : verts) r_.vertex_mass[v] = 0;
@@ -1431,13 +1503,15 @@ void Graph::compact() {
 } // namespace
 
 TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink,
-                         const std::function<bool(double, double)>& on_ink) {
+                         const std::function<bool(double, double)>& on_ink,
+                         const std::function<double(double, double)>& darkness) {
   TidyStats stats;
   if (r.edges.empty()) return stats;
-  Graph g(r, options, on_ink);
+  Graph g(r, options, on_ink, darkness);
   if (options.hook > 0) stats.hooks = g.trim_hooks();
   if (options.undouble > 0) stats.strays = g.drop_strays();
   if (options.snap > 0) stats.snapped = g.snap_ends();
+  stats.light = g.light_ends();
   if (options.bridge > 0) stats.bridged = g.bridge_ends();
   if (options.cross > 0) stats.crossed = g.join_crossings();
   if (options.merge > 0) stats.merged = g.merge_junctions();
