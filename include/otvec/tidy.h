@@ -1,7 +1,8 @@
 #pragma once
 //! \file tidy.h
 //! Structure clean-up of a reconstruction's graph, at the scale of its strokes: hooks at ends
-//! go, dangling ends that stop short of a stroke join it (T- and X-junctions), ends across a gap
+//! go, dangling ends that stop short of a stroke join it (T- and X-junctions; given the ink's
+//! darkness, a lighter line, hatching, only where it goes on across it), ends across a gap
 //! in the ink join each other, paths that pass over each other's ink join there, junctions
 //! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
 //! stroke width go, faint rungs joining two strokes across a speck go, specks of ink become
