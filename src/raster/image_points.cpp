@@ -810,15 +810,15 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   for (int r = 0; r < img.rows; ++r) first_point[r + 1] += first_point[r];
   reserve_on_huge_pages(pts, first_point[img.rows]);
   pts.resize(first_point[img.rows]);
+  // The kept pixels, each with its darkness (1 to 255): the ink mask's own memory.
   cv::Mat kept;
   if (opt.stroke_widths || opt.contract) {
-    kept = cv::Mat::zeros(img.rows, img.cols, CV_8U);
-    // The mask of the ink, with each kept pixel's darkness (1 to 255) meanwhile.
     out.mask.width = img.cols;
     out.mask.height = img.rows;
     out.mask.unit = unit_len;
     reserve_on_huge_pages(out.mask.ink, static_cast<size_t>(img.cols) * img.rows);
     out.mask.ink.resize(static_cast<size_t>(img.cols) * img.rows);
+    kept = cv::Mat(img.rows, img.cols, CV_8U, out.mask.ink.data());
   }
   for_row_bands(img.rows, [&](int, int y0, int y1) {
     for (int r = y0; r < y1; ++r) {
@@ -826,10 +826,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
       mass_row(r, [&](int x, int y, double m) {
         if (m <= 0 || m < threshold) return;
         pts[i++] = {(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0};
-        if (!kept.empty()) {
-          kept.at<uint8_t>(y, x) = 255;
-          out.mask.ink[static_cast<size_t>(y) * img.cols + x] = static_cast<uint8_t>(1 + std::lround(std::min(m, 1.0) * 254));
-        }
+        if (!kept.empty()) kept.at<uint8_t>(y, x) = static_cast<uint8_t>(1 + std::lround(std::min(m, 1.0) * 254));
       });
     }
   });
@@ -838,7 +835,8 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   img.release();
   out.kept_pixels = pts.size();
   if (!kept.empty() && !pts.empty()) {
-    cv::Mat ink = kept.clone(), dist;
+    cv::Mat ink, dist;
+    cv::compare(kept, 0, ink, cv::CMP_NE);  // 255 on the ink
     fill_pinholes(ink);
     dist = detail::page_distance(ink);
     // The speck fraction on a thread of its own meanwhile (both only read the ink and distances).
@@ -846,7 +844,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     assign_stroke_widths(kept, ink, dist, unit_len, opt.contract, first_point, pts);
     out.speck_fraction = specks.get();
     dist.release();  // before the merge's arrays
-    kept.release();
+    kept.release();  // (the header: its pixels are the mask's)
     if (opt.contract && opt.merge_cell > 0 && pts.size() > opt.merge_min_points) merge_close_points(pts, opt.merge_cell * unit_len);
     // Filled pinholes are ink of unknown darkness.
     for_row_bands(ink.rows, [&](int, int y0, int y1) {
