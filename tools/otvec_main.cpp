@@ -275,8 +275,10 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     if (image) ink = input.points;
     std::function<bool(double, double)> on_ink;
     std::function<double(double, double)> darkness;
-    if (mask.width > 0) on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
-    if (mask.width > 0) darkness = [&mask](double x, double y) { return mask.darkness(x, y); };
+    if (mask.width > 0) {
+      on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
+      darkness = [&mask](double x, double y) { return mask.darkness(x, y); };
+    }
     tidied = otvec::tidy_structure(res.result, to, ink, on_ink, darkness);
     for (auto& level : res.levels) otvec::tidy_structure(level, to, ink, on_ink, darkness);
   }

@@ -1447,12 +1447,13 @@ size_t Graph::drop_specks() {
       mx += r_.vertex_mass[v] * pos(v).x;
       my += r_.vertex_mass[v] * pos(v).y;
     }
-    double area = 0;
-    for (int e : edges) area += inked(e) ? length(e) * width(e) : 0;
+    double area = 0, len = 0, inked_len = 0;
+    for (int e : edges) {
+      len += length(e);
+      if (inked(e)) area += length(e) * width(e), inked_len += length(e);
+    }
     // A light line left ending at a darker stroke (snap_ends) is a line, however faint, when it
     // is kLine of its own widths long.
-    double len = 0, inked_len = 0;
-    for (int e : edges) len += length(e), inked_len += inked(e) ? length(e) : 0;
     bool line = false;
     for (int v : verts) line = line || (light_end_[v] && inked_len > 0 && len >= kLine * area / inked_len);
     if ((mass >= least || line) && mass >= kSparse * area) continue;
