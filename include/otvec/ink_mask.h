@@ -18,18 +18,16 @@ struct InkMask {
 
   //! Number of ink pixels.
   size_t count() const { return ink.size() - static_cast<size_t>(std::count(ink.begin(), ink.end(), uint8_t{0})); }
-  //! True when the pixel under frame point (x, y) is ink.
-  bool covers(double x, double y) const {
-    const double cx = std::floor(x / unit), cy = std::floor(y / unit);
-    if (!(cx >= 0 && cy >= 0 && cx < width && cy < height)) return false;
-    return ink[static_cast<size_t>(cy) * width + static_cast<size_t>(cx)] != 0;
-  }
-  //! The darkness of the pixel under frame point (x, y) in [0, 1] (0: background).
-  double darkness(double x, double y) const {
+  //! The byte of the pixel under frame point (x, y) (0 outside the image).
+  uint8_t at(double x, double y) const {
     const double cx = std::floor(x / unit), cy = std::floor(y / unit);
     if (!(cx >= 0 && cy >= 0 && cx < width && cy < height)) return 0;
-    return ink[static_cast<size_t>(cy) * width + static_cast<size_t>(cx)] / 255.0;
+    return ink[static_cast<size_t>(cy) * width + static_cast<size_t>(cx)];
   }
+  //! True when the pixel under frame point (x, y) is ink.
+  bool covers(double x, double y) const { return at(x, y) != 0; }
+  //! The darkness of the pixel under frame point (x, y) in [0, 1] (0: background).
+  double darkness(double x, double y) const { return at(x, y) / 255.0; }
 };
 
 } // namespace otvec

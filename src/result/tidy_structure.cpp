@@ -453,7 +453,7 @@ private:
 size_t Graph::snap_ends() {
   size_t done = 0;
   const size_t nv = r_.vertices.size();
-  int found = -1;      // the edge of the last join found, and the point there
+  int found = -1;      // the edge of the last join found (a finite length returned), and the point there
   Vec2 found_at{};
   // Each dangling end's join, found (commit false: its length) or made (commit true).
   auto snap = [&](int v, bool commit) -> double {
@@ -535,10 +535,9 @@ size_t Graph::snap_ends() {
     const int v = static_cast<int>(vi);
     if (degree(v) != 1) continue;
     // Those with no join now come last, in their order: one may appear (a link made before).
-    found = -1;
     const double d = snap(v, false);
     order.push_back({d, v});
-    if (!darkness_ || !std::isfinite(d) || found < 0) continue;
+    if (!darkness_ || !std::isfinite(d)) continue;  // (a join found: `found` is its edge)
     double own = 0;
     for (int e : walk_from(v, kLightChain * width(inc_[v][0])).edges)
       if (inked(e)) own = std::max(own, core_darkness(e));
