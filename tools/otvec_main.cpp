@@ -263,6 +263,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     throw Failure{kBadInput, progress.name + ": " + e.what()};
   }
   if (show_bar) say("\n");
+  const auto t_tidy = Clock::now();
   // Structure at the scale of the strokes (images): ends that stop short of a stroke join it,
   // junctions closer than a stroke width become one, spurs shorter than one go.
   // For images, edges that cut across a curve of the ink are split at it.
@@ -342,6 +343,9 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
                   {"triangulate", res.stats.seconds_triangulate},
                   {"simplify", res.stats.seconds_simplify},
                   {"exhaustive", res.stats.seconds_exhaustive},
+                  {"extract", res.stats.seconds_extract},
+                  {"reconstruct", secs(t1, t_tidy)},
+                  {"tidy", secs(t_tidy, t2)},
                   {"export", secs(t2, t3)},
                   {"total", secs(t0, t3)}};
   j["engine"] = s.engine;
