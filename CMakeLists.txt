@@ -34,7 +34,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 find_package(tinyxml2 REQUIRED)
-find_package(TBB REQUIRED)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
+find_package(TBB REQUIRED)
+find_package(PNG REQUIRED)  # images: PNG read directly, other formats through OpenCV (src/raster/image_decode.cpp)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
 
 set(OTVEC_WARNINGS -Wall -Wextra)
 
@@ -48,6 +49,7 @@ add_library(otvec
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
+  src/raster/image_decode.cpp
   src/raster/image_allocator.cpp
   src/raster/image_header.cpp
   src/raster/page_distance.cpp
@@ -70,8 +72,11 @@ target_include_directories(otvec PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
-target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::CAIRO PkgConfig::RSVG
-                      tinyxml2::tinyxml2 nlohmann_json::nlohmann_json TBB::tbb)
+# Not OpenCV's imgcodecs: loaded at run time for formats other than PNG (image_decode.cpp).
+target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen opencv_core opencv_imgproc PNG::PNG ${CMAKE_DL_LIBS}
+                      PkgConfig::CAIRO PkgConfig::RSVG tinyxml2::tinyxml2 nlohmann_json::nlohmann_json TBB::tbb)
+set_source_files_properties(src/raster/image_decode.cpp PROPERTIES
+  COMPILE_DEFINITIONS "OTVEC_IMGCODECS_LIBRARY=\"$<TARGET_FILE:opencv_imgcodecs>\"")
 target_compile_definitions(otvec PRIVATE CGAL_LINKED_WITH_TBB)
 target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -81,7 +86,8 @@ if(OTVEC_BUILD_TOOLS)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+                        PkgConfig::CAIRO)
   target_include_directories(otvec_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -73,6 +73,22 @@ size_t count_in_file(const std::string& file, const std::string& what) {
 
 } // namespace
 
+// The command line reads PNG itself and other formats through OpenCV's codecs, which it loads
+// only then: a drawing saved losslessly in four formats gives the same result from each.
+TEST(Cli, ReadsEveryLosslessFormatAlike) {
+  TempDir dir;
+  std::string first;
+  for (const char* name : {"drawing.png", "drawing.bmp", "drawing.tiff", "drawing.pgm"}) {
+    const std::string in = drawing(dir, name), svg = dir.path(std::string(name) + ".svg");
+    const Outcome r = run(in + " -q -o " + svg + " --stats " + dir.path("stats.json"));
+    ASSERT_EQ(r.code, 0) << name << ": " << r.out;
+    const nlohmann::json st = nlohmann::json::parse(std::ifstream(dir.path("stats.json")));
+    const std::string got = st["edges"].dump() + " " + st["cost"].dump() + " " + st["total_mass"].dump();
+    if (first.empty()) first = got;
+    EXPECT_EQ(got, first) << name;
+  }
+}
+
 // Every output format, from an image and from a point set; the stats match the outputs.
 TEST(Cli, WritesEveryFormatAndStats) {
   TempDir dir;

@@ -13,7 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <cairo.h>
 #include <opencv2/imgproc.hpp>
 
 #include <spawn.h>
@@ -204,15 +204,29 @@ bool write_overlay(const std::string& path, const otvec::InkMask& image_ink, con
     cv::putText(canvas, rows[k].name, cv::Point(2 * pad + line, y + line - pad - 2), cv::FONT_HERSHEY_SIMPLEX,
                 scale * 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  return cv::imwrite(path, canvas);
+  // Written by cairo (whose RGB24 pixels are OpenCV's BGR bytes and one spare, on little-endian
+  // machines): the command line does not load OpenCV's image codecs.
+  cv::Mat bgrx;
+  cv::cvtColor(canvas, bgrx, cv::COLOR_BGR2BGRA);
+  cairo_surface_t* surface = cairo_image_surface_create_for_data(bgrx.data, CAIRO_FORMAT_RGB24, bgrx.cols, bgrx.rows,
+                                                                 static_cast<int>(bgrx.step));
+  const bool ok = cairo_surface_write_to_png(surface, path.c_str()) == CAIRO_STATUS_SUCCESS;
+  cairo_surface_destroy(surface);
+  return ok;
 }
 
-// A made-up PBM of the image's ink for potrace (ink black).
+// A PBM (P4) of the image's ink for potrace (ink black).
 bool write_pbm(const std::string& path, const otvec::InkMask& ink) {
-  cv::Mat m(ink.height, ink.width, CV_8U);
-  for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x) m.at<uint8_t>(y, x) = ink.ink[static_cast<size_t>(y) * ink.width + x] ? 0 : 255;
-  return cv::imwrite(path, m);
+  std::ofstream out(path, std::ios::binary);
+  out << "P4\n" << ink.width << " " << ink.height << "\n";
+  std::vector<char> row((ink.width + 7) / 8);
+  for (int y = 0; y < ink.height; ++y) {
+    std::fill(row.begin(), row.end(), 0);
+    for (int x = 0; x < ink.width; ++x)
+      if (ink.ink[static_cast<size_t>(y) * ink.width + x]) row[x / 8] = static_cast<char>(row[x / 8] | (0x80 >> (x % 8)));
+    out.write(row.data(), static_cast<std::streamsize>(row.size()));
+  }
+  return static_cast<bool>(out.flush());
 }
 
 int compare(const Options& o, const char* argv0) {

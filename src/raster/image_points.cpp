@@ -3,12 +3,12 @@
 #include "otvec/raster.h"
 #include "image_allocator.h"
 #include "memory/huge_pages.h"
+#include "image_decode.h"
 #include "image_header.h"
 #include "raster/page_distance.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -664,9 +664,11 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   use_huge_pages_for_images();
   cv::Mat img;
   try {
-    img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    img = detail::decode_image(bytes);
   } catch (const cv::Exception& e) {
     bad(name, "not a readable image (" + std::string(e.what()).substr(0, 200) + ")");
+  } catch (const IoError& e) {
+    throw IoError("cannot read '" + name + "': " + e.what());
   }
   if (img.empty()) bad(name, "not an image, or a corrupt or truncated one");
   if (img.rows == 0 || img.cols == 0) bad(name, "the image has zero size");

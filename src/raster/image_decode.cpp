@@ -1,0 +1,161 @@
+// Image decoding: PNG with libpng, other formats with OpenCV's imgcodecs loaded at first use.
+//
+// Why not link imgcodecs: Debian's build of it pulls in some 105 shared libraries (GDAL, GDCM,
+// poppler, HDF5, ...), whose loading and relocation took 0.15 of the 0.19 s that `otvec
+// --version` took to start. PNG, the usual format of line art, is read here with the libpng
+// OpenCV itself reads it with, through the same calls as OpenCV 4.6's PNG decoder (and its
+// reading of IMREAD_UNCHANGED | IMREAD_ANYDEPTH), so that the pixels are the same; the tests
+// compare the two on every PNG colour type and bit depth.
+#include "image_decode.h"
+
+#include "otvec/errors.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <dlfcn.h>
+#include <png.h>
+
+#include <cstring>
+#include <string>
+
+#ifndef OTVEC_IMGCODECS_LIBRARY
+#error "OTVEC_IMGCODECS_LIBRARY: the path of OpenCV's imgcodecs library, set by CMake"
+#endif
+
+namespace otvec::detail {
+namespace {
+
+// cv::imdecode(InputArray, int) from the imgcodecs library, loaded once.
+using Imdecode = cv::Mat (*)(const cv::_InputArray&, int);
+
+Imdecode opencv_imdecode() {
+  static const Imdecode fn = [] {
+    void* lib = dlopen(OTVEC_IMGCODECS_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+    if (!lib) throw IoError(std::string("cannot load OpenCV's image codecs: ") + dlerror());
+    // The Itanium C++ ABI's name of cv::imdecode(cv::_InputArray const&, int).
+    void* sym = dlsym(lib, "_ZN2cv8imdecodeERKNS_11_InputArrayEi");
+    if (!sym) throw IoError(std::string("cannot find cv::imdecode in OpenCV's image codecs: ") + dlerror());
+    return reinterpret_cast<Imdecode>(sym);
+  }();
+  return fn;
+}
+
+// OpenCV's limits on a decoded image (CV_IO_MAX_IMAGE_WIDTH, _HEIGHT and _PIXELS by default):
+// beyond them, OpenCV's own decoder is asked, so that it refuses as it does.
+constexpr uint64_t kMaxSide = uint64_t{1} << 20, kMaxPixels = uint64_t{1} << 30;
+
+struct Source {
+  const uint8_t* data;
+  size_t size, pos;
+};
+
+void read_bytes(png_structp png, png_bytep out, png_size_t n) {
+  Source* s = static_cast<Source*>(png_get_io_ptr(png));
+  if (n > s->size - s->pos) png_error(png, "PNG input buffer is incomplete");
+  std::memcpy(out, s->data + s->pos, n);
+  s->pos += n;
+}
+
+// libpng's errors end the decoding without a word (the caller reports a corrupt file); its
+// warnings (an sRGB profile it dislikes, say) are not the user's business.
+[[noreturn]] void on_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+void on_warning(png_structp, png_const_charp) {}
+
+// What OpenCV's PngDecoder::readHeader reads.
+struct Header {
+  png_uint_32 width = 0, height = 0;
+  int bit_depth = 0, color_type = 0, type = -1;
+};
+
+// The two steps apart, each with its own setjmp, so that nothing local to a function that
+// calls setjmp changes between it and a longjmp.
+bool read_header(png_structp png, png_infop info, Header& h) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_info(png, info);
+  png_get_IHDR(png, info, &h.width, &h.height, &h.bit_depth, &h.color_type, nullptr, nullptr, nullptr);
+  if (!(h.bit_depth <= 8 || h.bit_depth == 16)) return false;
+  int channels = 1;
+  switch (h.color_type) {
+    case PNG_COLOR_TYPE_RGB:
+    case PNG_COLOR_TYPE_PALETTE: {
+      png_bytep trans = nullptr;
+      int num_trans = 0;
+      png_color_16p trans_values = nullptr;
+      png_get_tRNS(png, info, &trans, &num_trans, &trans_values);
+      channels = num_trans > 0 ? 4 : 3;
+      break;
+    }
+    case PNG_COLOR_TYPE_GRAY_ALPHA:
+    case PNG_COLOR_TYPE_RGB_ALPHA:
+      channels = 4;
+      break;
+    default:
+      channels = 1;
+  }
+  h.type = CV_MAKETYPE(h.bit_depth == 16 ? CV_16U : CV_8U, channels);
+  return true;
+}
+
+// OpenCV's PngDecoder::readData into an image of the header's own type (IMREAD_UNCHANGED).
+bool read_pixels(png_structp png, png_infop info, png_infop end, const Header& h, cv::Mat& img,
+                 std::vector<png_bytep>& rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  if (h.bit_depth == 16) png_set_swap(png);  // (little-endian machines: OpenCV's test)
+  if (img.channels() < 4) png_set_strip_alpha(png);
+  else png_set_tRNS_to_alpha(png);
+  if (h.color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if ((h.color_type & PNG_COLOR_MASK_COLOR) == 0 && h.bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  const bool color = img.channels() > 1;
+  if ((h.color_type & PNG_COLOR_MASK_COLOR) && color) png_set_bgr(png);
+  else if (color) png_set_gray_to_rgb(png);
+  else png_set_rgb_to_gray(png, 1, 0.299, 0.587);
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  if (png_get_rowbytes(png, info) != img.cols * img.elemSize()) return false;
+  for (int y = 0; y < img.rows; ++y) rows[y] = img.ptr<png_byte>(y);
+  png_read_image(png, rows.data());
+  png_read_end(png, end);
+  return true;
+}
+
+} // namespace
+
+bool is_png(const std::vector<uint8_t>& bytes) {
+  static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return bytes.size() >= 8 && std::memcmp(bytes.data(), kSignature, 8) == 0;
+}
+
+cv::Mat decode_png(const std::vector<uint8_t>& bytes) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
+  if (!png) return {};
+  png_infop info = png_create_info_struct(png), end = png_create_info_struct(png);
+  Source src{bytes.data(), bytes.size(), 0};
+  cv::Mat img;
+  Header h;
+  if (info && end) {
+    png_set_read_fn(png, &src, read_bytes);
+    if (read_header(png, info, h)) {
+      img.create(static_cast<int>(h.height), static_cast<int>(h.width), h.type);
+      std::vector<png_bytep> rows(h.height);
+      if (!read_pixels(png, info, end, h, img, rows)) img.release();
+    }
+  }
+  png_destroy_read_struct(&png, info ? &info : nullptr, end ? &end : nullptr);
+  return img;
+}
+
+cv::Mat decode_image(const std::vector<uint8_t>& bytes) {
+  if (is_png(bytes)) {
+    // The size, from the header, without decoding (the IHDR chunk's width and height).
+    const auto be32 = [&](size_t at) {
+      return bytes.size() >= at + 4 ? (uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
+                                       uint32_t{bytes[at + 2]} << 8 | bytes[at + 3])
+                                    : 0u;
+    };
+    const uint64_t w = be32(16), h = be32(20);
+    if (w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels) return decode_png(bytes);
+  }
+  return opencv_imdecode()(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+}
+
+} // namespace otvec::detail

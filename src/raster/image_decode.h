@@ -1,0 +1,22 @@
+#pragma once
+// An encoded image's pixels, as cv::imdecode(bytes, IMREAD_UNCHANGED | IMREAD_ANYDEPTH) gives them.
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace otvec::detail {
+
+//! The decoded image (empty when the bytes are no image, or a corrupt one): PNG read here with
+//! libpng, every other format by OpenCV's image codecs, loaded at their first use. Throws
+//! cv::Exception where OpenCV does, IoError when its codecs cannot be loaded.
+cv::Mat decode_image(const std::vector<uint8_t>& bytes);
+
+//! Whether the bytes start with the PNG signature.
+bool is_png(const std::vector<uint8_t>& bytes);
+
+//! The PNG's pixels exactly as OpenCV's PNG decoder gives them (empty when libpng fails on it).
+cv::Mat decode_png(const std::vector<uint8_t>& bytes);
+
+} // namespace otvec::detail
