@@ -34,8 +34,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 find_package(tinyxml2 REQUIRED)
-find_package(TBB REQUIRED)
-find_package(PNG REQUIRED)  # images: PNG read directly, other formats through OpenCV (src/raster/image_decode.cpp)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
+find_package(TBB REQUIRED)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
+find_package(PNG REQUIRED)  # PNG read directly, other formats through OpenCV (src/raster/image_decode.cpp)
 
 set(OTVEC_WARNINGS -Wall -Wextra)
 
