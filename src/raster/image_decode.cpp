@@ -1,13 +1,14 @@
 // Image decoding: PNG with libpng, other formats with OpenCV's imgcodecs loaded at first use.
 //
 // Why not link imgcodecs: Debian's build of it pulls in some 105 shared libraries (GDAL, GDCM,
-// poppler, HDF5, ...), whose loading and relocation took 0.15 of the 0.19 s that `otvec
-// --version` took to start. PNG, the usual format of line art, is read here with the libpng
+// poppler, HDF5, ...), whose loading and relocation took 0.12 of the 0.16 s that `otvec
+// --version` took. PNG, the usual format of line art, is read here with the libpng
 // OpenCV itself reads it with, through the same calls as OpenCV 4.6's PNG decoder (and its
 // reading of IMREAD_UNCHANGED | IMREAD_ANYDEPTH), so that the pixels are the same; the tests
 // compare the two on every PNG colour type and bit depth.
 #include "image_decode.h"
 
+#include "image_header.h"
 #include "otvec/errors.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -145,16 +146,9 @@ cv::Mat decode_png(const std::vector<uint8_t>& bytes) {
 }
 
 cv::Mat decode_image(const std::vector<uint8_t>& bytes) {
-  if (is_png(bytes)) {
-    // The size, from the header, without decoding (the IHDR chunk's width and height).
-    const auto be32 = [&](size_t at) {
-      return bytes.size() >= at + 4 ? (uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
-                                       uint32_t{bytes[at + 2]} << 8 | bytes[at + 3])
-                                    : 0u;
-    };
-    const uint64_t w = be32(16), h = be32(20);
-    if (w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels) return decode_png(bytes);
-  }
+  uint64_t w = 0, h = 0;
+  if (is_png(bytes) && (!image_header_size(bytes, w, h) || (w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels)))
+    return decode_png(bytes);
   return opencv_imdecode()(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
 }
 
