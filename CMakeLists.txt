@@ -35,7 +35,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 find_package(tinyxml2 REQUIRED)
 find_package(TBB REQUIRED)  # CGAL's parallel spatial sort (OpenCV's Debian package runs on it too)
-find_package(PNG REQUIRED)  # PNG read directly, other formats through OpenCV (src/raster/image_decode.cpp)
+find_package(PNG REQUIRED)  # PNG and JPEG read directly, other formats through OpenCV (src/raster/image_decode.cpp)
+find_package(JPEG REQUIRED)
 
 set(OTVEC_WARNINGS -Wall -Wextra)
 
@@ -72,8 +73,8 @@ target_include_directories(otvec PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
-# Not OpenCV's imgcodecs: loaded at run time for formats other than PNG (image_decode.cpp).
-target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen opencv_core opencv_imgproc PNG::PNG ${CMAKE_DL_LIBS}
+# Not OpenCV's imgcodecs: loaded at run time for formats other than PNG and JPEG (image_decode.cpp).
+target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen opencv_core opencv_imgproc PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS}
                       PkgConfig::CAIRO PkgConfig::RSVG tinyxml2::tinyxml2 nlohmann_json::nlohmann_json TBB::tbb)
 set_source_files_properties(src/raster/image_decode.cpp PROPERTIES
   COMPILE_DEFINITIONS "OTVEC_IMGCODECS_LIBRARY=\"$<TARGET_FILE:opencv_imgcodecs>\"")

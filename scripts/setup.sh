@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libtbb-dev
-  libopencv-dev libeigen3-dev libcairo2-dev libpng-dev
+  libopencv-dev libeigen3-dev libcairo2-dev libpng-dev libjpeg-dev
   libgtest-dev libcli11-dev nlohmann-json3-dev libbenchmark-dev
   libtinyxml2-dev librsvg2-dev poppler-utils potrace
   clang-14 libclang-rt-14-dev

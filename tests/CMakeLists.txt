@@ -20,8 +20,8 @@ otvec_test(reconstruct_test)
 otvec_test(cgal_agreement_test CGAL::CGAL)
 otvec_test(raster_test)
 target_include_directories(raster_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's own distance transform
-otvec_test(image_decode_test PNG::PNG)
-target_include_directories(image_decode_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's PNG decoder
+otvec_test(image_decode_test PNG::PNG JPEG::JPEG)
+target_include_directories(image_decode_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's PNG and JPEG decoders
 otvec_test(width_test)
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

@@ -1,13 +1,18 @@
-// The PNG decoder against OpenCV's: the same pixels (type, size and bytes) on every colour type
-// and bit depth, with and without transparency, interlaced or not; other formats through
-// OpenCV's codecs; corrupt files give nothing.
+// The PNG and JPEG decoders against OpenCV's: the same pixels (type, size and bytes) on every
+// PNG colour type and bit depth, with and without transparency, interlaced or not, and on gray
+// and colour JPEGs of each chroma subsampling, baseline, progressive and arithmetic-coded, with
+// and without restarts; the JPEGs these leave to OpenCV (CMYK, cut short, corrupt) read as
+// OpenCV reads them; other formats through OpenCV's codecs; corrupt PNGs give nothing.
 #include "raster/image_decode.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <png.h>
 
 #include <csetjmp>
+#include <cstdio>
+#include <jpeglib.h>  // (after <cstdio>: it needs FILE)
 #include <cstring>
 #include <random>
 #include <string>
@@ -16,6 +21,7 @@
 namespace {
 
 using otvec::detail::decode_image;
+using otvec::detail::decode_jpeg;
 using otvec::detail::decode_png;
 
 struct PngSpec {
@@ -112,13 +118,116 @@ TEST(ImageDecode, PngAsOpenCvReadsItOnEveryColourTypeAndDepth) {
     }
 }
 
+struct JpegSpec {
+  int components;  // 1 gray, 3 colour (YCbCr), 4 CMYK
+  int h_sampling, v_sampling;  // of the first component (the others 1 x 1)
+  bool progressive, arithmetic;
+  int restart_rows, quality;
+};
+
+std::string describe(const JpegSpec& s) {
+  return std::to_string(s.components) + " components, sampling " + std::to_string(s.h_sampling) + "x" +
+         std::to_string(s.v_sampling) + (s.progressive ? ", progressive" : "") + (s.arithmetic ? ", arithmetic" : "") +
+         ", restarts every " + std::to_string(s.restart_rows) + " rows, quality " + std::to_string(s.quality);
+}
+
+// A w x h JPEG of a smooth random image, written by libjpeg.
+std::vector<uint8_t> make_jpeg(const JpegSpec& s, int w, int h, uint32_t seed) {
+  cv::Mat img(h, w, CV_8UC(s.components));
+  cv::RNG rng(seed);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(img, img, cv::Size(5, 5), 1.5);
+  jpeg_compress_struct c{};
+  jpeg_error_mgr err{};
+  c.err = jpeg_std_error(&err);
+  jpeg_create_compress(&c);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&c, &out, &size);
+  c.image_width = w;
+  c.image_height = h;
+  c.input_components = s.components;
+  c.in_color_space = s.components == 1 ? JCS_GRAYSCALE : s.components == 3 ? JCS_RGB : JCS_CMYK;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, s.quality, TRUE);
+  c.comp_info[0].h_samp_factor = s.h_sampling;
+  c.comp_info[0].v_samp_factor = s.v_sampling;
+  if (s.progressive) jpeg_simple_progression(&c);
+  c.arith_code = s.arithmetic;
+  c.restart_in_rows = s.restart_rows;
+  jpeg_start_compress(&c, TRUE);
+  for (int y = 0; y < h; ++y) {
+    JSAMPROW row = img.ptr<JSAMPLE>(y);
+    jpeg_write_scanlines(&c, &row, 1);
+  }
+  jpeg_finish_compress(&c);
+  jpeg_destroy_compress(&c);
+  std::vector<uint8_t> bytes(out, out + size);
+  std::free(out);
+  return bytes;
+}
+
+// decode_image against OpenCV, exceptions included.
+void expect_read_alike(const std::vector<uint8_t>& bytes, const std::string& what) {
+  cv::Mat ours, theirs;
+  std::string our_error, their_error;
+  try { ours = decode_image(bytes); } catch (const cv::Exception& e) { our_error = e.what(); }
+  try { theirs = opencv_decode(bytes); } catch (const cv::Exception& e) { their_error = e.what(); }
+  EXPECT_EQ(our_error, their_error) << what;
+  if (theirs.empty()) {
+    EXPECT_TRUE(ours.empty()) << what;
+    return;
+  }
+  expect_same(ours, theirs, what);
+}
+
+TEST(ImageDecode, JpegAsOpenCvReadsIt) {
+  std::vector<JpegSpec> specs;
+  for (bool progressive : {false, true})
+    for (bool arithmetic : {false, true})
+      for (int restart : {0, 1}) {
+        specs.push_back({1, 1, 1, progressive, arithmetic, restart, 90});
+        for (auto [hs, vs] : {std::pair{1, 1}, {2, 1}, {2, 2}, {1, 2}, {4, 1}})
+          for (int q : {40, 95}) specs.push_back({3, hs, vs, progressive, arithmetic, restart, q});
+      }
+  uint32_t seed = 1;
+  for (const JpegSpec& s : specs)
+    for (const cv::Size size : {cv::Size(1, 1), cv::Size(13, 7), cv::Size(70, 33)}) {
+      const std::vector<uint8_t> jpeg = make_jpeg(s, size.width, size.height, seed++);
+      const std::string what = describe(s) + ", " + std::to_string(size.width) + " x " + std::to_string(size.height);
+      cv::Mat ours;
+      ASSERT_TRUE(decode_jpeg(jpeg, ours)) << what;  // read here, not left to OpenCV
+      expect_same(ours, opencv_decode(jpeg), what);
+      expect_same(decode_image(jpeg), opencv_decode(jpeg), what);
+    }
+}
+
+TEST(ImageDecode, JpegsLeftToOpenCvReadAsOpenCvReadsThem) {
+  cv::Mat unused;
+  const std::vector<uint8_t> cmyk = make_jpeg({4, 1, 1, false, false, 0, 90}, 30, 20, 1);
+  EXPECT_FALSE(decode_jpeg(cmyk, unused));
+  expect_read_alike(cmyk, "CMYK");
+  const std::vector<uint8_t> jpeg = make_jpeg({3, 2, 2, false, false, 0, 90}, 64, 48, 2);
+  ASSERT_TRUE(otvec::detail::is_jpeg(jpeg));
+  // Cut short: in the header, in the scan (libjpeg warns and fills in), before the end marker.
+  for (size_t keep : {size_t{3}, size_t{40}, jpeg.size() / 2, jpeg.size() - 2}) {
+    const std::vector<uint8_t> cut(jpeg.begin(), jpeg.begin() + static_cast<std::ptrdiff_t>(keep));
+    EXPECT_FALSE(decode_jpeg(cut, unused)) << keep;
+    expect_read_alike(cut, "cut to " + std::to_string(keep) + " bytes");
+  }
+  // Bytes of the scan changed.
+  std::vector<uint8_t> bad = jpeg;
+  for (size_t k = bad.size() / 2; k < bad.size() / 2 + 8; ++k) bad[k] ^= 0x5a;
+  expect_read_alike(bad, "corrupt scan");
+}
+
 TEST(ImageDecode, OtherFormatsGoThroughOpenCv) {
   cv::Mat img(21, 34, CV_8UC3);
   cv::randu(img, 0, 256);
-  for (const char* ext : {".bmp", ".jpg", ".tiff", ".webp", ".ppm"}) {
+  for (const char* ext : {".bmp", ".tiff", ".webp", ".ppm"}) {
     std::vector<uint8_t> bytes;
     ASSERT_TRUE(cv::imencode(ext, img, bytes)) << ext;
-    EXPECT_FALSE(otvec::detail::is_png(bytes)) << ext;
+    EXPECT_FALSE(otvec::detail::is_png(bytes) || otvec::detail::is_jpeg(bytes)) << ext;
     expect_same(decode_image(bytes), opencv_decode(bytes), ext);
   }
 }

@@ -1,11 +1,13 @@
-// Image decoding: PNG with libpng, other formats with OpenCV's imgcodecs loaded at first use.
+// Image decoding: PNG with libpng, JPEG with libjpeg, other formats with OpenCV's imgcodecs
+// loaded at first use.
 //
 // Why not link imgcodecs: Debian's build of it pulls in some 105 shared libraries (GDAL, GDCM,
 // poppler, HDF5, ...), whose loading and relocation took 0.12 of the 0.16 s that `otvec
-// --version` took. PNG, the usual format of line art, is read here with the libpng
-// OpenCV itself reads it with, through the same calls as OpenCV 4.6's PNG decoder (and its
-// reading of IMREAD_UNCHANGED | IMREAD_ANYDEPTH), so that the pixels are the same; the tests
-// compare the two on every PNG colour type and bit depth.
+// --version` took. PNG, the usual format of line art, and JPEG, that of scans and photos, are
+// read here with the libpng and libjpeg OpenCV itself reads them with, through the same calls
+// as OpenCV 4.6's decoders (and its reading of IMREAD_UNCHANGED | IMREAD_ANYDEPTH), so that the
+// pixels are the same; the tests compare the two on every PNG colour type and bit depth, and on
+// JPEGs of each kind (gray, colour with each chroma subsampling, progressive, with restarts).
 #include "image_decode.h"
 
 #include "image_header.h"
@@ -16,8 +18,12 @@
 #include <dlfcn.h>
 #include <png.h>
 
+#include <csetjmp>
+#include <cstdio>
 #include <cstring>
 #include <string>
+
+#include <jpeglib.h>  // (after <cstdio>: it needs FILE)
 
 #ifndef OTVEC_IMGCODECS_LIBRARY
 #error "OTVEC_IMGCODECS_LIBRARY: the path of OpenCV's imgcodecs library, set by CMake"
@@ -119,7 +125,63 @@ bool read_pixels(png_structp png, png_infop info, png_infop end, const Header& h
   return true;
 }
 
+// libjpeg's errors end the decoding through a longjmp; its warnings (corrupt data it goes on
+// past) are counted, not printed.
+struct JpegErrors {
+  jpeg_error_mgr mgr;
+  std::jmp_buf jump;
+  int warnings = 0;
+};
+
+[[noreturn]] void jpeg_on_error(j_common_ptr cinfo) { std::longjmp(reinterpret_cast<JpegErrors*>(cinfo->err)->jump, 1); }
+void jpeg_on_message(j_common_ptr cinfo, int level) {
+  if (level < 0) ++reinterpret_cast<JpegErrors*>(cinfo->err)->warnings;
+}
+
+// OpenCV's JpegDecoder::readHeader and readData, IMREAD_UNCHANGED: gray stays gray, colour
+// comes as BGR. False, for OpenCV to read it, when libjpeg fails on it or warns, and when it has
+// neither one component nor three or no Huffman tables (CMYK, motion JPEG): OpenCV reads those
+// its own way.
+bool read_jpeg(jpeg_decompress_struct& cinfo, JpegErrors& errors, cv::Mat& img) {
+  if (setjmp(errors.jump)) return false;
+  jpeg_read_header(&cinfo, TRUE);
+  if (cinfo.num_components != 1 && cinfo.num_components != 3) return false;
+  if (!cinfo.arith_code && !cinfo.ac_huff_tbl_ptrs[0] && !cinfo.ac_huff_tbl_ptrs[1] && !cinfo.dc_huff_tbl_ptrs[0] &&
+      !cinfo.dc_huff_tbl_ptrs[1])
+    return false;
+  const bool color = cinfo.num_components > 1;
+  img.create(static_cast<int>(cinfo.image_height), static_cast<int>(cinfo.image_width), color ? CV_8UC3 : CV_8UC1);
+  cinfo.out_color_space = color ? JCS_EXT_BGR : JCS_GRAYSCALE;
+  cinfo.out_color_components = color ? 3 : 1;
+  jpeg_start_decompress(&cinfo);
+  if (cinfo.output_width != cinfo.image_width || cinfo.output_height != cinfo.image_height) return false;
+  while (cinfo.output_scanline < cinfo.output_height) {
+    JSAMPROW row = img.ptr<JSAMPLE>(static_cast<int>(cinfo.output_scanline));
+    jpeg_read_scanlines(&cinfo, &row, 1);
+  }
+  jpeg_finish_decompress(&cinfo);
+  return errors.warnings == 0;
+}
+
 } // namespace
+
+bool is_jpeg(const std::vector<uint8_t>& bytes) {
+  return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
+}
+
+bool decode_jpeg(const std::vector<uint8_t>& bytes, cv::Mat& img) {
+  jpeg_decompress_struct cinfo{};
+  JpegErrors errors{};
+  cinfo.err = jpeg_std_error(&errors.mgr);
+  errors.mgr.error_exit = jpeg_on_error;
+  errors.mgr.emit_message = jpeg_on_message;
+  jpeg_create_decompress(&cinfo);
+  jpeg_mem_src(&cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
+  const bool ok = read_jpeg(cinfo, errors, img);
+  if (!ok) img.release();
+  jpeg_destroy_decompress(&cinfo);
+  return ok;
+}
 
 bool is_png(const std::vector<uint8_t>& bytes) {
   static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -149,6 +211,10 @@ cv::Mat decode_image(const std::vector<uint8_t>& bytes) {
   uint64_t w = 0, h = 0;
   if (is_png(bytes) && (!image_header_size(bytes, w, h) || (w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels)))
     return decode_png(bytes);
+  cv::Mat img;
+  if (is_jpeg(bytes) && image_header_size(bytes, w, h) && w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels &&
+      decode_jpeg(bytes, img))
+    return img;
   return opencv_imdecode()(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
 }
 

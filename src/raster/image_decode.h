@@ -8,8 +8,9 @@
 
 namespace otvec::detail {
 
-//! The decoded image (empty when the bytes are no image, or a corrupt one): PNG read here with
-//! libpng, every other format by OpenCV's image codecs, loaded at their first use. Throws
+//! The decoded image (empty when the bytes are no image, or a corrupt one): PNG and JPEG read
+//! here with libpng and libjpeg, every other format by OpenCV's image codecs, loaded at their
+//! first use. Throws
 //! cv::Exception where OpenCV does, IoError when its codecs cannot be loaded.
 cv::Mat decode_image(const std::vector<uint8_t>& bytes);
 
@@ -18,5 +19,12 @@ bool is_png(const std::vector<uint8_t>& bytes);
 
 //! The PNG's pixels exactly as OpenCV's PNG decoder gives them (empty when libpng fails on it).
 cv::Mat decode_png(const std::vector<uint8_t>& bytes);
+
+//! Whether the bytes start with a JPEG's start-of-image marker.
+bool is_jpeg(const std::vector<uint8_t>& bytes);
+
+//! The JPEG's pixels into img exactly as OpenCV's JPEG decoder gives them; false (for OpenCV to
+//! read it) when libjpeg fails or warns on it, or it is CMYK or motion JPEG.
+bool decode_jpeg(const std::vector<uint8_t>& bytes, cv::Mat& img);
 
 } // namespace otvec::detail
