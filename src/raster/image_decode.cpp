@@ -209,12 +209,11 @@ cv::Mat decode_png(const std::vector<uint8_t>& bytes) {
 
 cv::Mat decode_image(const std::vector<uint8_t>& bytes) {
   uint64_t w = 0, h = 0;
-  if (is_png(bytes) && (!image_header_size(bytes, w, h) || (w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels)))
-    return decode_png(bytes);
+  const bool sized = image_header_size(bytes, w, h);
+  const bool within = sized && w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels;
+  if (is_png(bytes) && (within || !sized)) return decode_png(bytes);  // (no size: libpng fails on it)
   cv::Mat img;
-  if (is_jpeg(bytes) && image_header_size(bytes, w, h) && w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels &&
-      decode_jpeg(bytes, img))
-    return img;
+  if (is_jpeg(bytes) && within && decode_jpeg(bytes, img)) return img;
   return opencv_imdecode()(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
 }
 
