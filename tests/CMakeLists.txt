@@ -32,3 +32,12 @@ otvec_test(tidy_test)
 otvec_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")
 add_dependencies(cli_test otvec_cli)
+
+# The installed package: a program outside the project finds it with find_package, links it and
+# reads an image through it (not with sanitizers or fuzzing, whose flags a consumer would need).
+if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
+  add_test(NAME Package.InstalledLibraryServesAConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-check -DIMAGE=${PROJECT_SOURCE_DIR}/samples/la02_church.png
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+endif()
