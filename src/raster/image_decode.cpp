@@ -96,8 +96,6 @@ bool read_header(png_structp png, png_infop info, Header& h) {
     case PNG_COLOR_TYPE_RGB_ALPHA:
       channels = 4;
       break;
-    default:
-      channels = 1;
   }
   h.type = CV_MAKETYPE(h.bit_depth == 16 ? CV_16U : CV_8U, channels);
   return true;

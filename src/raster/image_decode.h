@@ -10,8 +10,7 @@ namespace otvec::detail {
 
 //! The decoded image (empty when the bytes are no image, or a corrupt one): PNG and JPEG read
 //! here with libpng and libjpeg, every other format by OpenCV's image codecs, loaded at their
-//! first use. Throws
-//! cv::Exception where OpenCV does, IoError when its codecs cannot be loaded.
+//! first use. Throws cv::Exception where OpenCV does, IoError when its codecs cannot be loaded.
 cv::Mat decode_image(const std::vector<uint8_t>& bytes);
 
 //! Whether the bytes start with the PNG signature.

@@ -1,10 +1,9 @@
 // Structure clean-up of a reconstruction's graph: trim hooks at ends, snap dangling ends onto
 // the stroke they stop short of (a lighter line only where it goes on across it), bridge gaps
-// between ends, join paths that pass over each
-// other's ink without meeting, merge junctions closer than a stroke width, keep one of two
-// doubled chains, prune spurs shorter than a stroke width, close acute forks where their arms
-// meet, drop faint rungs between two strokes. Every change
-// is checked against the edges around it (exact predicates) so that the output stays an
+// between ends, join paths that pass over each other's ink without meeting, merge junctions
+// closer than a stroke width, keep one of two doubled chains, prune spurs shorter than a stroke
+// width, close acute forks where their arms meet, drop faint rungs between two strokes. Every
+// change is checked against the edges around it (exact predicates) so that the output stays an
 // embedding.
 #include "otvec/tidy.h"
 
