@@ -124,6 +124,7 @@ public:
   size_t bridge_ends();
   size_t join_crossings();
   size_t trim_hooks();
+  bool another_end_near(int v, double reach) const;
   size_t undouble();
   size_t drop_strays();
   size_t merge_junctions();
@@ -722,9 +723,18 @@ size_t Graph::join_crossings() {
   return done;
 }
 
+// Is another dangling end within `reach` of vertex v?
+bool Graph::another_end_near(int v, double reach) const {
+  for (size_t u = 0; u < inc_.size(); ++u)
+    if (static_cast<int>(u) != v && degree(static_cast<int>(u)) == 1 && dist(pos(v), pos(static_cast<int>(u))) <= reach)
+      return true;
+  return false;
+}
+
 // Removes hooks at dangling ends: a last edge no longer than a stroke width that turns back by
 // more than 60 degrees from the chain it ends (noise at the end of a stroke), its ink going to
-// the vertex it hangs from.
+// the vertex it hangs from. A hook whose tip is within a stroke width of another end stays: it
+// is a corner cut by a gap, which bridge_ends() closes.
 size_t Graph::trim_hooks() {
   size_t done = 0;
   const double cos_turn = 0.5;
@@ -744,6 +754,7 @@ size_t Graph::trim_hooks() {
       if (l1 <= 0 || l2 <= 0) break;
       const double c = ((pv.x - pu.x) * (pu.x - pn.x) + (pv.y - pu.y) * (pu.y - pn.y)) / (l1 * l2);
       if (c >= cos_turn) break;
+      if (another_end_near(v, w)) break;
       kill_edge(e, u);
       r_.vertex_mass[u] += r_.vertex_mass[v];
       r_.vertex_mass[v] = 0;
