@@ -865,6 +865,69 @@ TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
   EXPECT_NEAR(with_degree(w.r, 3)[0].y, 80, 1e-9);
 }
 
+TEST(Tidy, AForkClosedNearAnotherJunctionMergesWithIt) {
+  // The acute fork above (two strokes 8 wide meeting at 40 degrees at (100, 100), the engine's
+  // fork 20 px up the stem), and a bar from the right ending on the stem at (100, 104): the two
+  // junctions are 24 px apart until the fork closes, then 4 (sc_sandcastle's, at 931,680). They
+  // become one vertex of degree 4.
+  const double s = std::sin(20 * M_PI / 180), c = std::cos(20 * M_PI / 180);
+  Builder b;
+  const int j = b.vertex(100, 80), t = b.vertex(100, 104), end = b.vertex(100, 150), bar = b.vertex(150, 104);
+  b.edge(j, t, 8, 8);
+  b.edge(t, end, 8, 8);
+  b.edge(t, bar, 8, 8);
+  for (double side : {-1.0, 1.0}) {
+    const int bend = b.vertex(100 + side * 30 * s, 100 - 30 * c);
+    const int far = b.vertex(100 + side * 90 * s, 100 - 90 * c);
+    b.edge(j, bend, 8, 8);
+    b.edge(bend, far, 8, 8);
+  }
+  auto on_ink = [s, c](double x, double y) {
+    const double k = s / c;
+    if (y >= 100 - 90 * c && y <= 100 && std::abs(x - 100) <= (100 - y) * k + 4.5) return true;
+    if (std::abs(y - 104) <= 4 && x >= 100 && x <= 150) return true;
+    return std::abs(x - 100) <= 4 && y >= 100 && y <= 150;
+  };
+  const double mass = mass_of(b.r);
+  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  EXPECT_EQ(st.forks, 1u);
+  EXPECT_TRUE(with_degree(b.r, 3).empty());
+  const auto x = with_degree(b.r, 4);
+  ASSERT_EQ(x.size(), 1u);
+  EXPECT_NEAR(x[0].x, 100, 1e-6);
+  EXPECT_NEAR(x[0].y, 102, 3);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
+TEST(Tidy, AnEndInsideAStrokesInkTouchesItAtAnyAngle) {
+  // sc_sandcastle at 770,352 (shifted): a battlement's bar ends at a shoulder (70.3, 52.3), a
+  // vertical stopping 4 px above it; the arch going on down from the shoulder stopped 2.5 px
+  // short of it, heading 31 degrees off it. Both ends join the shoulder: one T there, not one
+  // there and the other 4 px along the bar.
+  Builder b;
+  const int l0 = b.vertex(54.4, 50.6), l1 = b.vertex(66.5, 52.0), l2 = b.vertex(70.3, 52.3);
+  b.edge(l0, l1, 7, 7);
+  b.edge(l1, l2, 7, 7);
+  const int v0 = b.vertex(71.3, -78.2), v1 = b.vertex(71.0, 46.5), v2 = b.vertex(70.6, 48.0);
+  b.edge(v0, v1, 7, 7);
+  b.edge(v1, v2, 7, 7);
+  const int a0 = b.vertex(77.6, 66.5), a1 = b.vertex(75.3, 56.8), a2 = b.vertex(71.5, 54.5);
+  b.edge(a0, a1, 7, 7);
+  b.edge(a1, a2, 7, 7);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.snapped, 2u);
+  const auto t = with_degree(b.r, 3);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t[0].x, 70.3, 1e-9);
+  EXPECT_NEAR(t[0].y, 52.3, 1e-9);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
 TEST(Tidy, NearerJoinsComeFirst) {
   // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
   // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8

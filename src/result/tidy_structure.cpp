@@ -26,8 +26,8 @@ using KPoint = Kernel::Point_2;
 using KSegment = Kernel::Segment_2;
 
 constexpr double kAhead = 0.866;    // cos 30 degrees
-constexpr double kTouch = 0.2;      // an end this many of its widths from an edge touches its stroke
-constexpr double kTouchMax = 2.0;   // ... and at most this many input units (a wide stroke says little)
+constexpr double kTouch = 0.4;      // an end this many of its widths from an edge touches its stroke
+constexpr double kTouchMax = 3.0;   // ... and at most this many input units (a wide stroke says little)
 constexpr double kFaint = 0.5;     // a branch with under this share of its stroke's ink per length is faint
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kLight = 0.7;      // a line whose ink is under this share of a stroke's darkness is lighter than it
@@ -480,7 +480,7 @@ size_t Graph::snap_ends() {
       const double d = dist(p, pv), w = std::max(width(ev), width(e));
       if (d > snap_far * w || d >= best_d) continue;
       // Ahead of the end, within 30 degrees of the stroke's direction, or touching the edge's
-      // stroke anyway (within a fifth of the end's width of it, at most kTouchMax, not behind it).
+      // stroke anyway (within two fifths of the end's width of it, at most kTouchMax, not behind it).
       const double ahead = (p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y;
       if (ahead < kAhead * d && (d > std::min(kTouch * width(ev), kTouchMax) || ahead < 0)) continue;
       if (d > o_.snap * w && (d > o_.snap_ink_max || !over_ink(pv, p))) continue;
@@ -1529,6 +1529,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.undouble > 0) stats.undoubled = g.undouble();
   if (options.spur > 0) stats.pruned = g.prune_spurs();
   if (options.fork) stats.forks = g.close_forks();
+  if (options.fork && stats.forks > 0 && options.merge > 0) stats.merged += g.merge_junctions();  // moved ones
   if (options.undouble > 0) stats.loops = g.drop_loops();
   if (options.undouble > 0) stats.rungs = g.drop_rungs();
   if (options.straighten > 0) stats.straightened = g.straighten(options.straighten, options.wiggle);
