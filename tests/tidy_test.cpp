@@ -928,6 +928,30 @@ TEST(Tidy, AnEndInsideAStrokesInkTouchesItAtAnyAngle) {
   EXPECT_FALSE(has_crossing_edges(b.r));
 }
 
+TEST(Tidy, HatchLinesCrossingAPoleSideBySideStayCrossings) {
+  // A pole 9 wide and three hatch lines 3 wide crossing it 6 px apart (sc_sandcastle's flag): the
+  // crossings are closer than the pole is wide, but merging them would make one vertex of degree
+  // 8; they stay three X's.
+  Builder b;
+  int below = b.vertex(0, 0);
+  for (double y : {40.0, 46.0, 52.0}) {
+    const int x = b.vertex(0, y);
+    b.edge(below, x, 9, 9);
+    b.edge(x, b.vertex(-40, y - 20), 3, 1);
+    b.edge(x, b.vertex(40, y + 20), 3, 1);
+    below = x;
+  }
+  b.edge(below, b.vertex(0, 100), 9, 9);
+  const double mass = mass_of(b.r);
+  TidyOptions o;
+  o.straighten = 0;
+  const TidyStats st = tidy_structure(b.r, o);
+  EXPECT_EQ(st.merged, 0u);
+  EXPECT_EQ(with_degree(b.r, 4).size(), 3u);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+}
+
 TEST(Tidy, NearerJoinsComeFirst) {
   // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
   // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8

@@ -128,6 +128,7 @@ public:
   size_t undouble();
   size_t drop_strays();
   size_t merge_junctions();
+  int merged_degree(int e) const;
   size_t close_forks();
   size_t drop_loops();
   size_t drop_rungs();
@@ -1000,6 +1001,18 @@ size_t Graph::drop_rungs() {
   return done;
 }
 
+// The degree of the vertex that merging the two ends of edge e would make (its edges to one
+// neighbour counted once, as fuse_parallel makes them one).
+int Graph::merged_degree(int e) const {
+  std::vector<int> neighbours;
+  for (int v : {edge(e).a, edge(e).b})
+    for (int f : inc_[v]) {
+      const int u = other(f, v);
+      if (f != e && std::find(neighbours.begin(), neighbours.end(), u) == neighbours.end()) neighbours.push_back(u);
+    }
+  return static_cast<int>(neighbours.size());
+}
+
 size_t Graph::merge_junctions() {
   size_t done = 0;
   for (bool again = true; again;) {
@@ -1010,6 +1023,9 @@ size_t Graph::merge_junctions() {
       const int a = edge(e).a, b = edge(e).b;
       if (degree(a) < 3 || degree(b) < 3) continue;
       if (length(e) > o_.merge * widest_at(e)) continue;
+      // Merging stops at four strokes: two junctions whose merged vertex would have more than
+      // four neighbours are crossings side by side (hatch lines across a flagpole), not one.
+      if (merged_degree(e) > 4) continue;
       // The merged vertex sits between the two, weighted by degree.
       const double da = degree(a), db = degree(b);
       const Vec2 m{(da * pos(a).x + db * pos(b).x) / (da + db), (da * pos(a).y + db * pos(b).y) / (da + db)};
