@@ -952,6 +952,48 @@ TEST(Tidy, HatchLinesCrossingAPoleSideBySideStayCrossings) {
   EXPECT_FALSE(has_crossing_edges(b.r));
 }
 
+TEST(Tidy, LightLinesCrossingAPoleAtASlantMakeAnX) {
+  // A hatch line (2 wide, darkness 0.5) crossing a pole (9 wide, darkness 1) at 40 degrees off
+  // its normal, a piece on each side stopping 6.5 px from its centreline (sc_sandcastle's flag):
+  // the pole's nearest points lie 40 degrees off each piece's course, but their courses meet it
+  // 8.5 px ahead, at one point. The two pieces join there: an X. A dark stroke as slanted stops
+  // short of the pole still (dark lines are joined only within 30 degrees of their course).
+  const double c = std::cos(40 * M_PI / 180), s = std::sin(40 * M_PI / 180);
+  auto make = [&](Builder& b, double width, double density) {
+    b.edge(b.vertex(0, -60), b.vertex(0, 60), 9, 9);
+    b.edge(b.vertex(6.5 + 40 * c, -40 * s), b.vertex(6.5, 0), width, density);
+    b.edge(b.vertex(-6.5 - 40 * c, 2 * 6.5 * s / c + 40 * s), b.vertex(-6.5, 2 * 6.5 * s / c), width, density);
+  };
+  auto darkness_of = [&](double line) {
+    return [&, line](double x, double y) {
+      if (std::abs(x) <= 4.5) return std::abs(y) <= 60 ? 1.0 : 0.0;
+      // Within 1 px of the line through (6.5, 0) heading (-cos, sin).
+      const double across = std::abs((x - 6.5) * s + y * c);
+      return across <= 1.5 && std::abs(x) <= 6.5 + 40 * c ? line : 0.0;
+    };
+  };
+  TidyOptions o;
+  o.straighten = 0;
+  o.curve_offset = 0;
+  Builder b;
+  make(b, 2, 0.8);
+  const double mass = mass_of(b.r);
+  const auto light = darkness_of(0.5);
+  tidy_structure(b.r, o, {}, {}, light);
+  const auto x = with_degree(b.r, 4);
+  ASSERT_EQ(x.size(), 1u);
+  EXPECT_NEAR(x[0].x, 0, 1e-9);
+  EXPECT_NEAR(x[0].y, 6.5 * s / c, 0.5);
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  Builder d;
+  make(d, 6, 6);
+  const auto dark = darkness_of(1.0);
+  tidy_structure(d.r, o, {}, {}, dark);
+  EXPECT_TRUE(with_degree(d.r, 4).empty());
+  EXPECT_EQ(with_degree(d.r, 1).size(), 6u);  // the pole's two ends and the pieces' four
+}
+
 TEST(Tidy, NearerJoinsComeFirst) {
   // Four strokes stop short of the blob where they meet (ho_antenna, x 230 y 670, shifted): a bar
   // from the right whose end reaches 16 px over ink to the diagonal, and a vertical from above 8

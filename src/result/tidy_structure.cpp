@@ -32,6 +32,7 @@ constexpr double kFaint = 0.5;     // a branch with under this share of its stro
 constexpr double kFaintReach = 3;   // faint branches up to this many stroke widths long are spurs
 constexpr double kLight = 0.7;      // a line whose ink is under this share of a stroke's darkness is lighter than it
 constexpr double kLightChain = 10;  // ... its darkness read over this many of its widths from its end
+constexpr double kLightRay = 1.25;  // ... and joins a darker stroke its course meets this many widths ahead
 constexpr double kAcross = 1.5;     // two light lines stopping at a stroke this many of its widths apart cross it
 constexpr double kLine = 4;         // a light line left ending at a stroke, this many of its widths long, is no speck
 constexpr double kCornerSine = 0.25;  // two end directions meeting at a smaller angle (15 degrees) make no corner
@@ -441,6 +442,30 @@ private:
     return *k;
   }
 
+  // The darkness of the line that ends at v: its edges' core darkness over its last
+  // kLightChain widths, the darkest. 0 when not known.
+  double line_darkness(int v) const {
+    double d = 0;
+    for (int e : walk_from(v, kLightChain * width(inc_[v][0])).edges)
+      if (inked(e)) d = std::max(d, core_darkness(e));
+    return d;
+  }
+
+  // Does the course from p along unit direction dir meet edge e within `reach`? Then `at` is
+  // where, t its parameter on e and s its distance from p.
+  bool course_meets(Vec2 p, Vec2 dir, int e, double reach, Vec2& at, double& t, double& s) const {
+    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
+    const double ex = b.x - a.x, ey = b.y - a.y, den = dir.x * ey - dir.y * ex;
+    if (std::abs(den) < 1e-12) return false;
+    const double qx = a.x - p.x, qy = a.y - p.y;
+    const double sr = (qx * ey - qy * ex) / den, tr = (qx * dir.y - qy * dir.x) / den;
+    if (!(sr > 0 && sr <= reach && tr >= 0 && tr <= 1)) return false;
+    at = {a.x + tr * ex, a.y + tr * ey};
+    t = tr;
+    s = sr;
+    return true;
+  }
+
   Reconstruction& r_;
   const TidyOptions& o_;
   const std::function<bool(double, double)>& on_ink_;
@@ -473,12 +498,23 @@ size_t Graph::snap_ends() {
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity(), best_t = 0;
     Vec2 best_p;
+    double own_darkness = -1;  // of the end's line, once asked
     for (int e : edges_near(pv, pv, reach_max)) {
       const ResultEdge& g = edge(e);
       if (g.a == v || g.b == v || g.a == u || g.b == u) continue;
       if (std::find(own.begin(), own.end(), e) != own.end()) continue;
-      const auto [p, t] = closest_on_segment(pos(g.a), pos(g.b), pv);
-      const double d = dist(p, pv), w = std::max(width(ev), width(e));
+      auto [p, t] = closest_on_segment(pos(g.a), pos(g.b), pv);
+      double d = dist(p, pv);
+      const double w = std::max(width(ev), width(e));
+      // A light line meeting a darker stroke at a slant (hatching reaching a pole at 40 degrees):
+      // where its course meets the edge, within kLightRay widths, is ahead of it.
+      if ((p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y < kAhead * d && darkness_) {
+        if (own_darkness < 0) own_darkness = line_darkness(v);
+        double s = 0;
+        if (own_darkness > 0 && own_darkness < kLight * core_darkness(e) &&
+            course_meets(pv, dir, e, kLightRay * w, p, t, s))
+          d = s;
+      }
       if (d > snap_far * w || d >= best_d) continue;
       // Ahead of the end, within 30 degrees of the stroke's direction, or touching the edge's
       // stroke anyway (within two fifths of the end's width of it, at most kTouchMax, not behind it).
@@ -539,9 +575,7 @@ size_t Graph::snap_ends() {
     const double d = snap(v, false);
     order.push_back({d, v});
     if (!darkness_ || !std::isfinite(d)) continue;  // (a join found: `found` is its edge)
-    double own = 0;
-    for (int e : walk_from(v, kLightChain * width(inc_[v][0])).edges)
-      if (inked(e)) own = std::max(own, core_darkness(e));
+    const double own = line_darkness(v);
     if (own > 0 && own < kLight * core_darkness(found)) light.push_back({v, found, found_at});
   }
   // A light line (hatching, shading) stopping at a darker stroke joins it only where another
