@@ -32,6 +32,15 @@ struct Builder {
     e.tangential = 0.01 * e.mass;
     r.edges.push_back(e);
   }
+  // A chain of edges through the points, in order; its vertices.
+  std::vector<int> path(std::initializer_list<Vec2> points, double width, double density = 1) {
+    std::vector<int> v;
+    for (const Vec2& p : points) {
+      v.push_back(vertex(p.x, p.y));
+      if (v.size() > 1) edge(v[v.size() - 2], v.back(), width, density);
+    }
+    return v;
+  }
 };
 
 // Isolated vertices are vertices with mass: result_mass counts them.
@@ -44,6 +53,14 @@ std::vector<Vec2> with_degree(const Reconstruction& r, int d) {
   for (size_t v = 0; v < deg.size(); ++v)
     if (deg[v] == d) out.push_back(r.vertices[v]);
   return out;
+}
+
+// Exactly one vertex of degree d, within tol of (x, y).
+void expect_one_of_degree(const Reconstruction& r, int d, double x, double y, double tol) {
+  const auto v = with_degree(r, d);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NEAR(v[0].x, x, tol);
+  EXPECT_NEAR(v[0].y, y, tol);
 }
 
 TEST(Tidy, EndShortOfAStrokeMakesAT) {
@@ -533,8 +550,7 @@ TEST(Tidy, AHookTowardAnotherEndIsACornerCutByAGap) {
   b.edge(a0, a1, 7, 7);
   b.edge(a1, a2, 6, 6);
   b.edge(a2, a3, 6, 6);
-  const int b0 = b.vertex(13, 60), b1 = b.vertex(13, 2);
-  b.edge(b0, b1, 6, 6);
+  b.path({{13, 60}, {13, 2}}, 6, 6);
   const double mass = mass_of(b.r);
   const TidyStats st = tidy_structure(b.r, {});
   EXPECT_EQ(st.hooks, 0u);
@@ -820,6 +836,22 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   EXPECT_EQ(tidy_structure(d.r, near, {}, on_ink).snapped, 0u);
 }
 
+// The arms of a fork whose strokes (8 wide) meet at (100, 100), each half_angle off the
+// vertical (its sine and cosine), as the engine draws them: from a junction j 20 px up the
+// stem, bending 30 px along into their courses.
+void add_fork_arms(Builder& b, int j, double hs, double hc) {
+  for (double side : {-1.0, 1.0}) {
+    const int bend = b.vertex(100 + side * 30 * hs, 100 - 30 * hc);
+    b.edge(j, bend, 8, 8);
+    b.edge(bend, b.vertex(100 + side * 90 * hs, 100 - 90 * hc), 8, 8);
+  }
+}
+
+// Its ink: the wedge between the arms' courses above the meeting point, 4.5 px beyond them.
+bool on_fork_ink(double hs, double hc, double x, double y) {
+  return y >= 100 - 90 * hc && y <= 100 && std::abs(x - 100) <= (100 - y) * hs / hc + 4.5;
+}
+
 TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
   // Two strokes 8 wide meet at 40 degrees at (100, 100) and go on down as one; the wedge between
   // them is ink, so the engine's fork sits 20 px up the stem, its arms bending into it.
@@ -827,19 +859,12 @@ TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
   auto make = [&](Builder& b, double half_angle_sine, double half_angle_cosine) {
     const int j = b.vertex(100, 80), end = b.vertex(100, 150);
     b.edge(j, end, 8, 8);
-    for (double side : {-1.0, 1.0}) {
-      const int bend = b.vertex(100 + side * 30 * half_angle_sine, 100 - 30 * half_angle_cosine);
-      const int far = b.vertex(100 + side * 90 * half_angle_sine, 100 - 90 * half_angle_cosine);
-      b.edge(j, bend, 8, 8);
-      b.edge(bend, far, 8, 8);
-    }
+    add_fork_arms(b, j, half_angle_sine, half_angle_cosine);
   };
   // Ink: 4 px around the true courses, and the wedge between the arms above the meeting point.
   auto ink_of = [](double hs, double hc) {
     return [hs, hc](double x, double y) {
-      const double t = hs / hc;
-      if (y >= 100 - 90 * hc && y <= 100 && std::abs(x - 100) <= (100 - y) * t + 4.5) return true;
-      return std::abs(x - 100) <= 4 && y >= 100 && y <= 150;
+      return on_fork_ink(hs, hc, x, y) || (std::abs(x - 100) <= 4 && y >= 100 && y <= 150);
     };
   };
   Builder b;
@@ -876,16 +901,9 @@ TEST(Tidy, AForkClosedNearAnotherJunctionMergesWithIt) {
   b.edge(j, t, 8, 8);
   b.edge(t, end, 8, 8);
   b.edge(t, bar, 8, 8);
-  for (double side : {-1.0, 1.0}) {
-    const int bend = b.vertex(100 + side * 30 * s, 100 - 30 * c);
-    const int far = b.vertex(100 + side * 90 * s, 100 - 90 * c);
-    b.edge(j, bend, 8, 8);
-    b.edge(bend, far, 8, 8);
-  }
+  add_fork_arms(b, j, s, c);
   auto on_ink = [s, c](double x, double y) {
-    const double k = s / c;
-    if (y >= 100 - 90 * c && y <= 100 && std::abs(x - 100) <= (100 - y) * k + 4.5) return true;
-    if (std::abs(y - 104) <= 4 && x >= 100 && x <= 150) return true;
+    if (on_fork_ink(s, c, x, y) || (std::abs(y - 104) <= 4 && x >= 100 && x <= 150)) return true;
     return std::abs(x - 100) <= 4 && y >= 100 && y <= 150;
   };
   const double mass = mass_of(b.r);
@@ -906,24 +924,15 @@ TEST(Tidy, AnEndInsideAStrokesInkTouchesItAtAnyAngle) {
   // short of it, heading 31 degrees off it. Both ends join the shoulder: one T there, not one
   // there and the other 4 px along the bar.
   Builder b;
-  const int l0 = b.vertex(54.4, 50.6), l1 = b.vertex(66.5, 52.0), l2 = b.vertex(70.3, 52.3);
-  b.edge(l0, l1, 7, 7);
-  b.edge(l1, l2, 7, 7);
-  const int v0 = b.vertex(71.3, -78.2), v1 = b.vertex(71.0, 46.5), v2 = b.vertex(70.6, 48.0);
-  b.edge(v0, v1, 7, 7);
-  b.edge(v1, v2, 7, 7);
-  const int a0 = b.vertex(77.6, 66.5), a1 = b.vertex(75.3, 56.8), a2 = b.vertex(71.5, 54.5);
-  b.edge(a0, a1, 7, 7);
-  b.edge(a1, a2, 7, 7);
+  b.path({{54.4, 50.6}, {66.5, 52.0}, {70.3, 52.3}}, 7, 7);
+  b.path({{71.3, -78.2}, {71.0, 46.5}, {70.6, 48.0}}, 7, 7);
+  b.path({{77.6, 66.5}, {75.3, 56.8}, {71.5, 54.5}}, 7, 7);
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
   const TidyStats st = tidy_structure(b.r, o);
   EXPECT_EQ(st.snapped, 2u);
-  const auto t = with_degree(b.r, 3);
-  ASSERT_EQ(t.size(), 1u);
-  EXPECT_NEAR(t[0].x, 70.3, 1e-9);
-  EXPECT_NEAR(t[0].y, 52.3, 1e-9);
+  expect_one_of_degree(b.r, 3, 70.3, 52.3, 1e-9);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
 }
@@ -980,10 +989,7 @@ TEST(Tidy, LightLinesCrossingAPoleAtASlantMakeAnX) {
   const double mass = mass_of(b.r);
   const auto light = darkness_of(0.5);
   tidy_structure(b.r, o, {}, {}, light);
-  const auto x = with_degree(b.r, 4);
-  ASSERT_EQ(x.size(), 1u);
-  EXPECT_NEAR(x[0].x, 0, 1e-9);
-  EXPECT_NEAR(x[0].y, 6.5 * s / c, 0.5);
+  expect_one_of_degree(b.r, 4, 0, 6.5 * s / c, 0.5);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
   Builder d;
