@@ -508,12 +508,12 @@ size_t Graph::snap_ends() {
       const double w = std::max(width(ev), width(e));
       // A light line meeting a darker stroke at a slant (hatching reaching a pole at 40 degrees):
       // where its course meets the edge, within kLightRay widths, is ahead of it.
-      if ((p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y < kAhead * d && darkness_) {
+      Vec2 at;
+      double at_t = 0, s = 0;
+      if ((p.x - pv.x) * dir.x + (p.y - pv.y) * dir.y < kAhead * d && darkness_ &&
+          course_meets(pv, dir, e, kLightRay * w, at, at_t, s)) {
         if (own_darkness < 0) own_darkness = line_darkness(v);
-        double s = 0;
-        if (own_darkness > 0 && own_darkness < kLight * core_darkness(e) &&
-            course_meets(pv, dir, e, kLightRay * w, p, t, s))
-          d = s;
+        if (own_darkness > 0 && own_darkness < kLight * core_darkness(e)) p = at, t = at_t, d = s;
       }
       if (d > snap_far * w || d >= best_d) continue;
       // Ahead of the end, within 30 degrees of the stroke's direction, or touching the edge's
