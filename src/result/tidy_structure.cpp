@@ -760,9 +760,9 @@ size_t Graph::join_crossings() {
 
 // Is another dangling end within `reach` of vertex v?
 bool Graph::another_end_near(int v, double reach) const {
-  for (size_t u = 0; u < inc_.size(); ++u)
-    if (static_cast<int>(u) != v && degree(static_cast<int>(u)) == 1 && dist(pos(v), pos(static_cast<int>(u))) <= reach)
-      return true;
+  for (int e : edges_near(pos(v), pos(v), reach))
+    for (int u : {edge(e).a, edge(e).b})
+      if (u != v && degree(u) == 1 && dist(pos(v), pos(u)) <= reach) return true;
   return false;
 }
 
