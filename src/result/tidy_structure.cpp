@@ -65,6 +65,17 @@ std::pair<Vec2, double> closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
 // The distance from p to segment (a, b).
 double dist_to_segment(Vec2 a, Vec2 b, Vec2 p) { return dist(p, closest_on_segment(a, b, p).first); }
 
+// Where the lines p + s u and q + t v meet: s and t. False when they are nearly parallel (the
+// cross product of u and v under min_cross in size).
+bool lines_meet(Vec2 p, Vec2 u, Vec2 q, Vec2 v, double min_cross, double& s, double& t) {
+  const double cross = u.x * v.y - u.y * v.x;
+  if (std::abs(cross) < min_cross) return false;
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  s = (dx * v.y - dy * v.x) / cross;
+  t = (dx * u.y - dy * u.x) / cross;
+  return true;
+}
+
 // Points on a uniform grid, for the points beside one edge: each cell's points in increasing
 // order, the cells side by side in one array (a counting sort by cell).
 struct PointGrid {
@@ -454,13 +465,10 @@ private:
   // Does the course from p along unit direction dir meet edge e within `reach`? Then `at` is
   // where, t its parameter on e and s its distance from p.
   bool course_meets(Vec2 p, Vec2 dir, int e, double reach, Vec2& at, double& t, double& s) const {
-    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b);
-    const double ex = b.x - a.x, ey = b.y - a.y, den = dir.x * ey - dir.y * ex;
-    if (std::abs(den) < 1e-12) return false;
-    const double qx = a.x - p.x, qy = a.y - p.y;
-    const double sr = (qx * ey - qy * ex) / den, tr = (qx * dir.y - qy * dir.x) / den;
-    if (!(sr > 0 && sr <= reach && tr >= 0 && tr <= 1)) return false;
-    at = {a.x + tr * ex, a.y + tr * ey};
+    const Vec2 a = pos(edge(e).a), b = pos(edge(e).b), ab{b.x - a.x, b.y - a.y};
+    double sr = 0, tr = 0;
+    if (!lines_meet(p, dir, a, ab, 1e-12, sr, tr) || !(sr > 0 && sr <= reach && tr >= 0 && tr <= 1)) return false;
+    at = {a.x + tr * ab.x, a.y + tr * ab.y};
     t = tr;
     s = sr;
     return true;
@@ -662,10 +670,8 @@ size_t Graph::bridge_ends() {
         continue;
       }
       // Where the two directions meet: e1.p + s e1.dir = e2.p + t e2.dir, s and t ahead of both.
-      const double det = e1.dir.x * -e2.dir.y + e2.dir.x * e1.dir.y;
-      if (std::abs(det) < kCornerSine) continue;  // near parallel: no corner
-      const double dx = e2.p.x - e1.p.x, dy = e2.p.y - e1.p.y;
-      const double s = (dx * -e2.dir.y + e2.dir.x * dy) / det, t = (e1.dir.x * dy - e1.dir.y * dx) / det;
+      double s = 0, t = 0;
+      if (!lines_meet(e1.p, e1.dir, e2.p, e2.dir, kCornerSine, s, t)) continue;  // near parallel: no corner
       if (s <= 0 || t <= 0 || s > reach || t > reach) continue;
       bridges.push_back({s + t, ii, jj, Kind::corner, {e1.p.x + s * e1.dir.x, e1.p.y + s * e1.dir.y}});
     }
@@ -1180,10 +1186,8 @@ size_t Graph::close_forks() {
       // Where the two courses meet, ahead of both.
       const Vec2 n0 = arm[0].near, n1 = arm[1].near, d0 = arm[0].dir, d1 = arm[1].dir;
       // (Nearly parallel courses, under 15 degrees apart, are strands of one stroke, not a fork.)
-      const double den = d0.x * d1.y - d0.y * d1.x;
-      if (std::abs(den) < kCornerSine) continue;
-      const Vec2 d{n1.x - n0.x, n1.y - n0.y};
-      const double t0 = (d.x * d1.y - d.y * d1.x) / den, t1 = (d.x * d0.y - d.y * d0.x) / den;
+      double t0 = 0, t1 = 0;
+      if (!lines_meet(n0, d0, n1, d1, kCornerSine, t0, t1)) continue;
       if (t0 < 0 || t1 < 0) continue;
       const Vec2 x{n0.x + t0 * d0.x, n0.y + t0 * d0.y};
       // On the stem, beyond the junction by half a width to a few widths: the stem's vertices
