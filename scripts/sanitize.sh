@@ -8,5 +8,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
   -DOTVEC_SANITIZE=ON -DOTVEC_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j2
 # The property test runs a quarter of its inputs here (1500 runs; all 6000 in the normal suite).
+# The cost comparison with CGAL's package is left to the normal suite: it compares figures, and
+# under the sanitizers CGAL's exhaustive queue (quadratic) made it 194 s of the suite's 226 s.
 OTVEC_PROPERTY_INPUTS=25 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j2
+  ctest --test-dir build-asan --output-on-failure -j2 -E '^CgalAgreement\.CostNoWorseThanCgal$'
