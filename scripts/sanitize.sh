@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Builds otvec with AddressSanitizer and UndefinedBehaviorSanitizer and runs the whole test suite.
+# Builds otvec with AddressSanitizer and UndefinedBehaviorSanitizer and runs the test suite (all but
+# one test, left to the normal suite: below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Line tables only (-g1): readable stack traces for less compile time than full debug info; the
-# benchmark is not built (no test uses it).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" \
+# Line tables only (-g1): readable stack traces for less compile time than full debug info; -O1,
+# as the sanitizers' documentation suggests (against -O2: the build 369 -> 218 s on two cores,
+# the suite 83 -> 89 s); the benchmark is not built (no test uses it).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DOTVEC_SANITIZE=ON -DOTVEC_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j2
 # The property test runs a quarter of its inputs here (1500 runs; all 6000 in the normal suite).
