@@ -1261,6 +1261,51 @@ TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
   EXPECT_EQ(c.r.edges.size(), 2u);
 }
 
+// A vertex a little outside the ink of a rounded bend (inside by under curve_offset, so not
+// rounded into two) moves onto it: ink along two legs joined by an arc of radius 12 turning 60
+// degrees, the graph's vertex 0.2 outside the arc's middle. A vertex on the arc, or inside it,
+// stays where it is.
+TEST(FollowCurves, AVertexJustOutsideABendMovesOntoItsInk) {
+  const double radius = 12, turn = M_PI / 3, tangent = radius * std::tan(turn / 2);
+  const Vec2 corner{50, 0}, dir{std::cos(turn), std::sin(turn)};
+  const Vec2 start{0, 0}, end{corner.x + 50 * dir.x, corner.y + 50 * dir.y};
+  const Vec2 centre{corner.x - tangent, radius};
+  std::vector<Vec2> bend = {start, {corner.x - tangent, 0}};
+  for (int k = 1; k <= 60; ++k) {
+    const double a = -M_PI / 2 + turn * k / 60;
+    bend.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
+  }
+  bend.push_back(end);
+  const std::vector<WeightedPoint> ink = ink_along(bend, 0.25);
+  const Vec2 out{std::cos(-turn), std::sin(-turn)};  // outward at the arc's middle
+  const Vec2 middle{centre.x + radius * out.x, centre.y + radius * out.y};
+  TidyOptions o;
+  o.snap = o.merge = o.spur = o.speck = o.straighten = 0;
+  auto run = [&](double off, TidyStats& st) {
+    Builder b;
+    const int s0 = b.vertex(start.x, start.y), v = b.vertex(middle.x + off * out.x, middle.y + off * out.y);
+    const int e0 = b.vertex(end.x, end.y);
+    b.edge(s0, v, 3);
+    b.edge(v, e0, 3);
+    const double mass = mass_of(b.r);
+    st = tidy_structure(b.r, o, ink);  // (the curve step then splits the long edges at the ink)
+    EXPECT_EQ(st.rounded, 0u);
+    EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+    EXPECT_FALSE(has_crossing_edges(b.r));
+    return b.r.vertices[v];
+  };
+  TidyStats st;
+  const Vec2 moved = run(0.2, st);
+  EXPECT_EQ(st.settled, 1u);
+  EXPECT_LT(std::hypot(moved.x - middle.x, moved.y - middle.y), 0.05) << moved.x << " " << moved.y;
+  for (double off : {0.0, -0.2}) {
+    const Vec2 p = run(off, st);
+    EXPECT_EQ(st.settled, 0u) << off;
+    EXPECT_EQ(p.x, middle.x + off * out.x);
+    EXPECT_EQ(p.y, middle.y + off * out.y);
+  }
+}
+
 // A split that would cross another edge is not made.
 TEST(FollowCurves, NeverMakesACrossing) {
   Builder b;

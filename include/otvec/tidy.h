@@ -44,7 +44,8 @@ struct TidyOptions {
   double curve_min_length = 4;  //!< input units: shorter edges are not split for a curve
   //! Given the ink: a vertex of degree 2 turning by bend_min_turn to curve_max_turn degrees
   //! whose ink passes over curve_offset inside it (a rounded bend, not a corner) becomes two
-  //! vertices where a circle through the ink touches its edges (0: off).
+  //! vertices where a circle through the ink touches its edges; one whose ink passes inside it
+  //! by less moves onto the ink (0: off).
   double bend_min_turn = 30;
 };
 
@@ -66,6 +67,7 @@ struct TidyStats {
   size_t unfolded = 0;     //!< switchbacks removed
   size_t specks = 0;   //!< groups of edges made isolated vertices
   size_t rounded = 0;  //!< vertices at rounded bends made two
+  size_t settled = 0;  //!< vertices at bends moved inward onto the ink
   size_t curved = 0;   //!< edges split at the ink of a curve
 };
 

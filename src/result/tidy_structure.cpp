@@ -149,7 +149,7 @@ public:
   size_t straighten(double deviation, double wiggle, bool links_only = false);
   size_t unfold();
   size_t follow_curves(std::span<const WeightedPoint> ink, const PointGrid& grid);
-  size_t round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid);
+  size_t round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid, size_t& settled);
   void compact();
 
 private:
@@ -1372,8 +1372,10 @@ size_t Graph::unfold() {
 // curve_max_turn degrees, whose ink crosses the bisector inside the turn, over curve_offset
 // from the vertex (a polygon's vertex cutting across a rounded bend, not a sharp corner), gives
 // way to the chord between the two points where a circle through that crossing touches its
-// edges. One turn becomes two of half the angle, on the curve's own scale.
-size_t Graph::round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid) {
+// edges. One turn becomes two of half the angle, on the curve's own scale. Where the crossing
+// is inside by less, the vertex moves there, onto the ink's centreline (the engine's vertex of
+// chords around a bend sits outside it, and its turn reads sharper than the ink's).
+size_t Graph::round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid, size_t& settled) {
   const double cos_min = std::cos(o_.bend_min_turn * M_PI / 180), cos_max = std::cos(o_.curve_max_turn * M_PI / 180);
   size_t done = 0;
   const size_t nv = r_.vertices.size();
@@ -1393,21 +1395,32 @@ size_t Graph::round_bends(std::span<const WeightedPoint> ink, const PointGrid& g
     const double nl = std::hypot(nx, ny);
     if (nl <= 0) continue;
     nx /= nl, ny /= nl;
-    const double w = std::max(width(ea), width(eb)), reach = 0.5 * w + 2.0;
+    // The ink's points within `strip` of the bisector (a sharp corner's own two legs read
+    // there as lying 0.5 strip tan(half the turn) inside on average).
+    const double w = std::max(width(ea), width(eb)), reach = 0.5 * w + 2.0, strip = 0.5;
     double mass = 0, depth = 0;
     grid.around({p.x - reach, p.y - reach}, {p.x + reach, p.y + reach}, [&](int k) {
       const WeightedPoint& q = ink[k];
       const double dx = q.x - p.x, dy = q.y - p.y;
       const double along = dx * nx + dy * ny, across = -dx * ny + dy * nx;
-      if (std::abs(across) > 0.5 || along < -1.0 || along > reach) return;
+      if (std::abs(across) > strip || along < -1.0 || along > reach) return;
       mass += q.mass;
       depth += q.mass * along;
     });
     if (mass <= 0) continue;
     depth /= mass;
-    if (depth < o_.curve_offset) continue;
-    // A circle tangent to both edges through that point: its radius and tangent length.
     const double half = 0.5 * std::acos(std::clamp(c, -1.0, 1.0));  // half the turn
+    if (depth <= 0.5 * strip * std::tan(half)) continue;  // no further in than a corner's legs
+    if (depth < o_.curve_offset) {
+      // Inside by a little: the vertex moves onto the ink.
+      const Vec2 m{p.x + depth * nx, p.y + depth * ny};
+      if (crosses(a, m, ia, v, {ea, eb}) || crosses(m, b, v, ib, {ea, eb})) continue;
+      r_.vertices[v] = m;
+      for (int e : inc_[v]) register_edge(e);
+      ++settled;
+      continue;
+    }
+    // A circle tangent to both edges through that point: its radius and tangent length.
     const double radius = depth / (1 / std::cos(half) - 1);
     const double t = std::min({radius * std::tan(half), 0.45 * la, 0.45 * lb});
     if (t < 1.0) continue;
@@ -1592,7 +1605,7 @@ TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::spa
   if (options.speck > 0) stats.specks = g.drop_specks();
   if (options.curve_offset > 0 && !ink.empty()) {
     const PointGrid grid(ink, 4.0);  // the ink, for both steps
-    if (options.bend_min_turn > 0) stats.rounded = g.round_bends(ink, grid);
+    if (options.bend_min_turn > 0) stats.rounded = g.round_bends(ink, grid, stats.settled);
     stats.curved = g.follow_curves(ink, grid);
   }
   g.compact();
