@@ -1212,21 +1212,37 @@ TEST(FollowCurves, SplitsEdgesThatCutAcrossACurveNotCorners) {
   EXPECT_EQ(c.r.edges.size(), 2u);
 }
 
+// A bend turning `turn` radians: the legs' lines from `start` cross at `corner` and go on to
+// `end`; `line` runs along them, rounded by an arc of `radius` about `centre` (drawn with
+// `steps` chords) that touches them `tangent` from the corner.
+struct Bend {
+  double radius, turn, tangent;
+  Vec2 start, corner, end, centre;
+  std::vector<Vec2> line;
+};
+
+Bend rounded_bend(double radius, double turn, int steps) {
+  Bend b{radius, turn, radius * std::tan(turn / 2), {0, 0}, {50, 0}, {}, {}, {}};
+  b.end = {b.corner.x + 50 * std::cos(turn), b.corner.y + 50 * std::sin(turn)};
+  b.centre = {b.corner.x - b.tangent, radius};
+  b.line = {b.start, {b.corner.x - b.tangent, 0}};
+  for (int k = 1; k <= steps; ++k) {
+    const double a = -M_PI / 2 + turn * k / steps;
+    b.line.push_back({b.centre.x + radius * std::cos(a), b.centre.y + radius * std::sin(a)});
+  }
+  b.line.push_back(b.end);
+  return b;
+}
+
 TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
   // Ink: two straight legs joined by an arc of radius 15 turning 60 degrees; the graph: the legs
   // meeting at the point where their lines cross (a polygon's vertex cutting the bend). The
   // vertex gives way to two at the tangent points (15 tan 30 degrees = 8.66 from it), each
   // turning 30 degrees. With a sharp corner in the ink, the same vertex stays.
-  const double radius = 15, turn = M_PI / 3, tangent = radius * std::tan(turn / 2);
-  const Vec2 corner{50, 0}, dir{std::cos(turn), std::sin(turn)};
-  const Vec2 start{0, 0}, end{corner.x + 50 * dir.x, corner.y + 50 * dir.y};
-  const Vec2 centre{corner.x - tangent, radius};
-  std::vector<Vec2> rounded = {start, {corner.x - tangent, 0}};
-  for (int k = 1; k <= 30; ++k) {
-    const double a = -M_PI / 2 + turn * k / 30;
-    rounded.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
-  }
-  rounded.push_back(end);
+  const Bend bend = rounded_bend(15, M_PI / 3, 30);
+  const double radius = bend.radius, tangent = bend.tangent;
+  const Vec2 start = bend.start, corner = bend.corner, end = bend.end, centre = bend.centre;
+  const std::vector<Vec2>& rounded = bend.line;
   auto make = [&](Builder& b) {
     const int s0 = b.vertex(start.x, start.y), c0 = b.vertex(corner.x, corner.y), e0 = b.vertex(end.x, end.y);
     b.edge(s0, c0, 3);
@@ -1266,19 +1282,11 @@ TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
 // degrees, the graph's vertex 0.2 outside the arc's middle. A vertex on the arc, or inside it,
 // stays where it is.
 TEST(FollowCurves, AVertexJustOutsideABendMovesOntoItsInk) {
-  const double radius = 12, turn = M_PI / 3, tangent = radius * std::tan(turn / 2);
-  const Vec2 corner{50, 0}, dir{std::cos(turn), std::sin(turn)};
-  const Vec2 start{0, 0}, end{corner.x + 50 * dir.x, corner.y + 50 * dir.y};
-  const Vec2 centre{corner.x - tangent, radius};
-  std::vector<Vec2> bend = {start, {corner.x - tangent, 0}};
-  for (int k = 1; k <= 60; ++k) {
-    const double a = -M_PI / 2 + turn * k / 60;
-    bend.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
-  }
-  bend.push_back(end);
-  const std::vector<WeightedPoint> ink = ink_along(bend, 0.25);
-  const Vec2 out{std::cos(-turn), std::sin(-turn)};  // outward at the arc's middle
-  const Vec2 middle{centre.x + radius * out.x, centre.y + radius * out.y};
+  const Bend bend = rounded_bend(12, M_PI / 3, 60);
+  const Vec2 start = bend.start, end = bend.end;
+  const std::vector<WeightedPoint> ink = ink_along(bend.line, 0.25);
+  const Vec2 out{std::cos(-bend.turn), std::sin(-bend.turn)};  // outward at the arc's middle
+  const Vec2 middle{bend.centre.x + bend.radius * out.x, bend.centre.y + bend.radius * out.y};
   TidyOptions o;
   o.snap = o.merge = o.spur = o.speck = o.straighten = 0;
   auto run = [&](double off, TidyStats& st) {
