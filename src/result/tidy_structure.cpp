@@ -207,6 +207,11 @@ private:
       for (int x = cx(std::min(a.x, b.x)); x <= cx(std::max(a.x, b.x)); ++x) cells_[key(x, y)].push_back(e);
   }
   void register_edge(int e) { register_box(e, pos(edge(e).a), pos(edge(e).b)); }
+  // Moves vertex v to p, its edges registered again where they now lie.
+  void move_vertex(int v, Vec2 p) {
+    r_.vertices[v] = p;
+    for (int e : inc_[v]) register_edge(e);
+  }
   // Live edges whose cells meet the box around a and b grown by `margin`, in increasing order.
   std::vector<int> edges_near(Vec2 a, Vec2 b, double margin) const {
     std::vector<int> out;
@@ -539,8 +544,7 @@ size_t Graph::snap_ends() {
       const double ahead = (best_p.x - pv.x) * dir.x + (best_p.y - pv.y) * dir.y - 0.5 * width(best);
       const Vec2 q{pv.x + ahead * dir.x, pv.y + ahead * dir.y};
       if (ahead > 0 && over_ink(pv, q) && !crosses(pu, q, u, v, {ev})) {
-        r_.vertices[v] = q;
-        register_edge(ev);
+        move_vertex(v, q);
       }
       return kNone;
     }
@@ -1227,8 +1231,7 @@ size_t Graph::close_forks() {
       for (const Arm& m : arm)
         for (int v : m.bent) remove_degree2(v);
       for (int v : passed) remove_degree2(v);
-      r_.vertices[j] = p;
-      for (int e : inc_[j]) register_edge(e);
+      move_vertex(j, p);
       ++done;
       break;
     }
@@ -1415,8 +1418,7 @@ size_t Graph::round_bends(std::span<const WeightedPoint> ink, const PointGrid& g
       // Inside by a little: the vertex moves onto the ink.
       const Vec2 m{p.x + depth * nx, p.y + depth * ny};
       if (crosses(a, m, ia, v, {ea, eb}) || crosses(m, b, v, ib, {ea, eb})) continue;
-      r_.vertices[v] = m;
-      for (int e : inc_[v]) register_edge(e);
+      move_vertex(v, m);
       ++settled;
       continue;
     }
