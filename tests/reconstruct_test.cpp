@@ -362,6 +362,36 @@ TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
   EXPECT_NEAR(result_mass(wide.result), 10.0, 1e-9);
 }
 
+// The cells of occupied side-c grid cells of `points` (what a T0 of one point per cell of c has).
+static size_t occupied_cells(const std::vector<WeightedPoint>& points, double c) {
+  std::vector<std::pair<long, long>> cells;
+  for (const WeightedPoint& p : points) cells.push_back({std::lround(std::floor(p.x / c)), std::lround(std::floor(p.y / c))});
+  std::sort(cells.begin(), cells.end());
+  return static_cast<size_t>(std::unique(cells.begin(), cells.end()) - cells.begin());
+}
+
+// Along a straight run the grid T0 takes one point per cell of twice the side (the collapses
+// would remove the other); where the points do not lie along a line through the cell (a blob, a
+// corner), one per cell of the side, as before.
+TEST(Reconstruct, GridCellsAreTwiceAsWideAlongStraightRuns) {
+  ReconstructOptions o;
+  o.tolerance = 0.25;
+  o.init_cell = 1;
+  auto line = sample_polyline({{0.3, 0.2}, {100.3, 37.2}}, false, 6000);
+  add_noise(line, 0.02, 5);
+  const ReconstructResult straight = reconstruct(line, o);
+  const size_t fine = occupied_cells(line, 1);
+  EXPECT_LT(straight.stats.initial_vertices, fine * 7 / 10);
+  EXPECT_GT(straight.stats.initial_vertices, fine * 4 / 10);  // a cell the line only clips stays fine
+  EXPECT_NEAR(result_mass(straight.result), 6000.0, 1e-9 * 6000);
+  // Points spread over a square (no line through any cell): every occupied cell of side 1.
+  std::vector<WeightedPoint> blob;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 12);
+  for (int i = 0; i < 3000; ++i) blob.push_back({u(rng), u(rng), 1, 0});
+  EXPECT_EQ(reconstruct(blob, o).stats.initial_vertices, occupied_cells(blob, 1));
+}
+
 // Simulations run on several threads, and the result is the same for any thread count, in both
 // queues and with a tolerance, a round at a time or by batches of rounds, and with a T0 of grid
 // cells (the other points located by blocks on all threads).

@@ -409,7 +409,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->group(eng);
   app.add_option("--relocation", s.relocation, "relocate vertices during the last N collapses")->capture_default_str()->group(eng);
   app.add_option("--sample", s.sample, "multiple-choice sample size (0: exhaustive queue)")->capture_default_str()->group(eng);
-  app.add_option("--init-cell", s.init_cell, "build the first triangulation from one point per grid cell of side C, all points keeping their mass (default: 4x --tolerance when stopping by tolerance on more than 200,000 distinct points; -1: all points)")->group(eng);
+  app.add_option("--init-cell", s.init_cell, "build the first triangulation from one point per grid cell of side C (2C where a straight run crosses the cell), all points keeping their mass (default: 4x --tolerance when stopping by tolerance on more than 200,000 distinct points; -1: all points)")->group(eng);
   app.add_option("--init-points", s.init_points, "build the first triangulation from N random points, all keeping their mass (default: all points; with -n on a large input, 20 per vertex, at least 20,000)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
   app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "

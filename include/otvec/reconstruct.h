@@ -42,9 +42,10 @@ struct ReconstructOptions {
   size_t init_per_vertex = 20;     //!< automatic T0: this many points per vertex asked for; 0: always all points
   size_t init_min = 20000;         //!< automatic T0: never fewer points than this
   //! Build T0 from one point per grid cell of this side (the one nearest the cell's mass
-  //! centroid; all points keep their mass). 0: automatic, that is 4 x tolerance when stopping by
-  //! tolerance (no vertex target) on more than init_cell_min_points distinct points, else all
-  //! points; negative: never. Not used with init_points or an automatic random subset.
+  //! centroid; all points keep their mass), or per cell of twice the side where its points lie
+  //! along a line crossing it. 0: automatic, that is 4 x tolerance when stopping by tolerance (no
+  //! vertex target) on more than init_cell_min_points distinct points, else all points;
+  //! negative: never. Not used with init_points or an automatic random subset.
   double init_cell = 0;
   size_t init_cell_min_points = 200000; //!< automatic grid T0: only on inputs of more distinct points
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all

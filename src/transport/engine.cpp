@@ -50,6 +50,12 @@ constexpr double kMaxCoordinate = 1e150;  // squared distances of such coordinat
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
 constexpr double kRateWindow = 0.02;
+// The grid T0 takes one point per cell of twice its side where the cell's points lie along a
+// line crossing it: spread across under this share of its side, along it as wide as a segment
+// this share of the wide cell's side long (on the benchmark's page: T0 56,000 -> 34,600
+// vertices, the page a quarter faster, and nearer the drawn lines).
+constexpr double kStraightSpread = 0.075;
+constexpr double kStraightCover = 0.8;
 // A connected group of edges with at least this share of all edges' mass is never a speck.
 constexpr double kComponentShare = 0.02;
 // Simulations run on several threads once a star holds about this many points, on inputs of at
@@ -245,36 +251,82 @@ double Engine::initial_cell() const {
   return 4 * opt_.tolerance;
 }
 
-// One point per occupied grid cell of side c: the one nearest the mass centroid of the cell's
-// points, in increasing index order.
+// The cell of coordinate x on a grid of side c, clamped to 32 bits (a cell tiny against the
+// coordinates merges the far ones).
+static uint64_t grid_cell(double x, double c) {
+  const double q = std::clamp(std::floor(x / c), -2147483648.0, 2147483647.0);
+  return static_cast<uint64_t>(static_cast<int64_t>(q) + (int64_t{1} << 31));
+}
+
+// Of the samples keyed[b, e), the one nearest their mass centroid.
+int Engine::nearest_centroid(const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e) const {
+  double m = 0, x = 0, y = 0;
+  for (auto* k = b; k != e; ++k) {
+    const Sample& s = samples_[k->second];
+    m += s.m; x += s.m * s.x; y += s.m * s.y;
+  }
+  if (m > 0) { x /= m; y /= m; }
+  int best = b->second;
+  double best_d = kInf;
+  for (auto* k = b; k != e; ++k) {
+    const Sample& s = samples_[k->second];
+    const double d = (s.x - x) * (s.x - x) + (s.y - y) * (s.y - y);
+    if (d < best_d) { best_d = d; best = k->second; }
+  }
+  return best;
+}
+
+// Do the samples keyed[b, e) of a cell of side 2 c lie along a line that crosses it: their
+// spread across their main direction (mass-weighted) under kStraightSpread c, and along it as
+// wide as a uniform segment kStraightCover 2 c long.
+bool Engine::straight_run(const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e, double c) const {
+  double m = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0;
+  for (auto* k = b; k != e; ++k) {
+    const Sample& s = samples_[k->second];
+    m += s.m; x += s.m * s.x; y += s.m * s.y;
+    xx += s.m * s.x * s.x; xy += s.m * s.x * s.y; yy += s.m * s.y * s.y;
+  }
+  if (!(m > 0)) return false;
+  x /= m; y /= m;
+  const double a = xx / m - x * x, ab = xy / m - x * y, d = yy / m - y * y;
+  const double half = 0.5 * (a + d), root = std::sqrt(std::max(0.0, 0.25 * (a - d) * (a - d) + ab * ab));
+  const double along = half + root, across = std::max(0.0, half - root);  // the covariance's eigenvalues
+  const double spread = kStraightSpread * c, cover = kStraightCover * 2 * c;
+  return across <= spread * spread && along >= cover * cover / 12;
+}
+
+// One point per occupied grid cell of side c (the one nearest the mass centroid of the cell's
+// points), or one per cell of side 2 c where its points lie along a line crossing it (a straight
+// run: the collapses would remove the second one, and a stroke's corners, ends and junctions
+// keep the finer cells); in increasing index order. The cells of 2 c are four of c each.
 std::vector<int> Engine::cell_representatives(double c) const {
   const size_t n = samples_.size();
+  const double wide = 2 * c;
   std::vector<std::pair<uint64_t, int>> keyed(n);
-  // Cell coordinates clamped to 32 bits (a cell tiny against the coordinates merges the far ones).
-  auto cell_of = [c](double x) {
-    const double q = std::clamp(std::floor(x / c), -2147483648.0, 2147483647.0);
-    return static_cast<uint64_t>(static_cast<int64_t>(q) + (int64_t{1} << 31));
-  };
   for (size_t s = 0; s < n; ++s)
-    keyed[s] = {(cell_of(samples_[s].x) << 32) | cell_of(samples_[s].y), static_cast<int>(s)};
+    keyed[s] = {(grid_cell(samples_[s].x, wide) << 32) | grid_cell(samples_[s].y, wide), static_cast<int>(s)};
   std::sort(keyed.begin(), keyed.end());
   std::vector<int> chosen;
+  std::vector<std::pair<uint64_t, int>> fine;
   for (size_t i = 0; i < n;) {
     size_t j = i;
-    double m = 0, x = 0, y = 0;
-    for (; j < n && keyed[j].first == keyed[i].first; ++j) {
-      const Sample& s = samples_[keyed[j].second];
-      m += s.m; x += s.m * s.x; y += s.m * s.y;
+    while (j < n && keyed[j].first == keyed[i].first) ++j;
+    if (straight_run(keyed.data() + i, keyed.data() + j, c)) {
+      chosen.push_back(nearest_centroid(keyed.data() + i, keyed.data() + j));
+    } else {
+      fine.clear();
+      for (size_t k = i; k < j; ++k) {
+        const Sample& s = samples_[keyed[k].second];
+        fine.push_back({(grid_cell(s.x, c) << 32) | grid_cell(s.y, c), keyed[k].second});
+      }
+      std::sort(fine.begin(), fine.end());
+      for (size_t a = 0; a < fine.size();) {
+        size_t b = a;
+        while (b < fine.size() && fine[b].first == fine[a].first) ++b;
+        chosen.push_back(nearest_centroid(fine.data() + a, fine.data() + b));
+        a = b;
+      }
     }
-    if (m > 0) { x /= m; y /= m; }
-    int best = keyed[i].second;
-    double best_d = kInf;
-    for (size_t k = i; k < j; ++k) {
-      const Sample& s = samples_[keyed[k].second];
-      const double d = (s.x - x) * (s.x - x) + (s.y - y) * (s.y - y);
-      if (d < best_d) { best_d = d; best = keyed[k].second; }
-    }
-    chosen.push_back(best);
     i = j;
   }
   std::sort(chosen.begin(), chosen.end());

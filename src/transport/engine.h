@@ -96,6 +96,8 @@ private:
   size_t initial_point_count() const;
   double initial_cell() const;
   std::vector<int> cell_representatives(double c) const;
+  int nearest_centroid(const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e) const;
+  bool straight_run(const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e, double c) const;
   void build_initial_triangulation();
   int new_record(int a, int b);
   void free_record(int r);
