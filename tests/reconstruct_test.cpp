@@ -362,7 +362,7 @@ TEST(Reconstruct, GridCellsMakeT0OnLargeToleranceRuns) {
   EXPECT_NEAR(result_mass(wide.result), 10.0, 1e-9);
 }
 
-// The cells of occupied side-c grid cells of `points` (what a T0 of one point per cell of c has).
+// How many grid cells of side c hold points of `points` (the size of a T0 of one point per cell).
 static size_t occupied_cells(const std::vector<WeightedPoint>& points, double c) {
   std::vector<std::pair<long, long>> cells;
   for (const WeightedPoint& p : points) cells.push_back({std::lround(std::floor(p.x / c)), std::lround(std::floor(p.y / c))});
