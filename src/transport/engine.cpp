@@ -258,6 +258,24 @@ static uint64_t grid_cell(double x, double c) {
   return static_cast<uint64_t>(static_cast<int64_t>(q) + (int64_t{1} << 31));
 }
 
+// Keys each (cell, sample) pair of `keyed` by the sample's cell on a grid of side `side`, sorts
+// them, and calls fn(b, e) on the pairs [b, e) of each cell in turn.
+template <class Fn>
+static void for_each_cell(const std::vector<Sample>& samples, std::vector<std::pair<uint64_t, int>>& keyed,
+                          double side, Fn&& fn) {
+  for (auto& k : keyed) {
+    const Sample& s = samples[k.second];
+    k.first = (grid_cell(s.x, side) << 32) | grid_cell(s.y, side);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i;
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+    fn(keyed.data() + i, keyed.data() + j);
+    i = j;
+  }
+}
+
 // Of the samples keyed[b, e), the one nearest their mass centroid.
 int Engine::nearest_centroid(const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e) const {
   double m = 0, x = 0, y = 0;
@@ -300,35 +318,16 @@ bool Engine::straight_run(const std::pair<uint64_t, int>* b, const std::pair<uin
 // run: the collapses would remove the second one, and a stroke's corners, ends and junctions
 // keep the finer cells); in increasing index order. The cells of 2 c are four of c each.
 std::vector<int> Engine::cell_representatives(double c) const {
-  const size_t n = samples_.size();
-  const double wide = 2 * c;
-  std::vector<std::pair<uint64_t, int>> keyed(n);
-  for (size_t s = 0; s < n; ++s)
-    keyed[s] = {(grid_cell(samples_[s].x, wide) << 32) | grid_cell(samples_[s].y, wide), static_cast<int>(s)};
-  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::pair<uint64_t, int>> keyed(samples_.size()), fine;
+  for (size_t s = 0; s < keyed.size(); ++s) keyed[s].second = static_cast<int>(s);
   std::vector<int> chosen;
-  std::vector<std::pair<uint64_t, int>> fine;
-  for (size_t i = 0; i < n;) {
-    size_t j = i;
-    while (j < n && keyed[j].first == keyed[i].first) ++j;
-    if (straight_run(keyed.data() + i, keyed.data() + j, c)) {
-      chosen.push_back(nearest_centroid(keyed.data() + i, keyed.data() + j));
-    } else {
-      fine.clear();
-      for (size_t k = i; k < j; ++k) {
-        const Sample& s = samples_[keyed[k].second];
-        fine.push_back({(grid_cell(s.x, c) << 32) | grid_cell(s.y, c), keyed[k].second});
-      }
-      std::sort(fine.begin(), fine.end());
-      for (size_t a = 0; a < fine.size();) {
-        size_t b = a;
-        while (b < fine.size() && fine[b].first == fine[a].first) ++b;
-        chosen.push_back(nearest_centroid(fine.data() + a, fine.data() + b));
-        a = b;
-      }
-    }
-    i = j;
-  }
+  for_each_cell(samples_, keyed, 2 * c, [&](const std::pair<uint64_t, int>* b, const std::pair<uint64_t, int>* e) {
+    if (straight_run(b, e, c)) return chosen.push_back(nearest_centroid(b, e));
+    fine.assign(b, e);
+    for_each_cell(samples_, fine, c, [&](const std::pair<uint64_t, int>* fb, const std::pair<uint64_t, int>* fe) {
+      chosen.push_back(nearest_centroid(fb, fe));
+    });
+  });
   std::sort(chosen.begin(), chosen.end());
   return chosen;
 }
