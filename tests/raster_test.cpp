@@ -291,6 +291,26 @@ TEST(Raster, CropAndScaleKeepTheFrame) {
   EXPECT_NE(error_of(path, o).find("crop rectangle"), std::string::npos);
 }
 
+// Which tone is ink is decided on the whole page: a crop that is mostly ink (a dark band on a
+// white page, a strip of paper along it) still reads the dark band as ink, not the strip.
+TEST(Raster, CropOfMostlyInkKeepsThePagesPolarity) {
+  TempDir dir;
+  cv::Mat img(100, 200, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(img, {100, 0}, {139, 99}, cv::Scalar(0), cv::FILLED);  // 40 px of ink
+  const std::string path = write_image(dir, "band.png", img);
+  RasterOptions o;
+  o.crop = {90, 0, 50, 100};  // 10 px of paper, then 40 of the band
+  const RasterPoints c = read_image_points(path, o);
+  EXPECT_FALSE(c.inverted);
+  ASSERT_FALSE(c.points.points.empty());
+  for (const WeightedPoint& p : c.points.points) EXPECT_GE(p.x, 10);  // on the band, none on the paper
+  EXPECT_EQ(c.points.points.size(), 4000u);
+  o.polarity = Polarity::LightInk;  // asked for, the paper is the ink
+  const RasterPoints l = read_image_points(path, o);
+  EXPECT_TRUE(l.inverted);
+  for (const WeightedPoint& p : l.points.points) EXPECT_LT(p.x, 10);
+}
+
 // Stroke widths from the distance transform, and contraction onto the centreline.
 TEST(Raster, SpeckFractionCountsBlobsNotStrokes) {
   TempDir dir;

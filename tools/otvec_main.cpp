@@ -185,6 +185,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   otvec::PointSet input;
   bool image = false;
   double threshold_used = 0, speck_fraction = 0;
+  bool inverted = false;
   size_t ink_pixels = 0;
   otvec::InkMask mask;
   try {
@@ -197,6 +198,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       otvec::RasterPoints rp = otvec::read_image_points(job.input, raster_options(s));
       input = std::move(rp.points);
       threshold_used = rp.threshold;
+      inverted = rp.inverted;
       speck_fraction = rp.speck_fraction;
       ink_pixels = rp.kept_pixels;
       mask = std::move(rp.mask);
@@ -339,6 +341,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   j["tangential_cost"] = r.tangential_cost;
   j["complete"] = r.complete;
   if (image) j["speck_fraction"] = speck_fraction;
+  if (image) j["inverted"] = inverted;  // light ink on a dark page
   j["seconds"] = {{"load", secs(t0, t1)},
                   {"triangulate", res.stats.seconds_triangulate},
                   {"simplify", res.stats.seconds_simplify},
@@ -372,7 +375,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   if (s.verbose)
     say(progress.name + ": " + std::to_string(input.points.size()) + " points -> " + std::to_string(r.vertices.size()) +
         " vertices, " + std::to_string(r.edges.size()) + " edges, cost " + std::to_string(r.cost) + ", " +
-        std::to_string(secs(t0, t3)) + " s\n");
+        std::to_string(secs(t0, t3)) + " s" + (inverted ? " (read as light ink on a dark page; --no-invert if not)" : "") + "\n");
   return j;
 }
 
@@ -441,7 +444,7 @@ int main(int argc, char** argv) {
                                                "(default: 0.25 on images of more than 200,000 ink pixels; 0: off)")
       ->check(CLI::NonNegativeNumber)->group(fe);
   app.add_option("--max-points", s.max_points, "keep a seeded random subset of at most N points")->group(fe);
-  app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image")->group(fe);
+  app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image (which tone is ink is still detected on the whole image)")->group(fe);
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
   app.add_option("--max-pixels", s.max_pixels, "refuse images with more pixels (decompression bombs)")->capture_default_str()->group(fe);
   app.add_option("--max-memory", s.max_memory_mb, "refuse inputs the engine would need more MB for "

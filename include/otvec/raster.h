@@ -52,7 +52,7 @@ struct RasterOptions {
   size_t merge_min_points = 0;                   //!< ... only when more pixels than this are kept
   size_t max_points = 0;                        //!< keep a seeded random subset of at most this many (0: all)
   uint64_t seed = 1;                            //!< seed of the subset
-  PixelRect crop;                               //!< region to read (width 0: the whole image)
+  PixelRect crop;                               //!< region to read (width 0: the whole image); Polarity::Auto still looks at the whole image
   double scale = 1;                             //!< downscale factor in (0, 1]
   uint64_t max_pixels = 400'000'000;            //!< refuse larger images (decompression bombs)
 };

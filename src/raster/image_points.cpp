@@ -627,6 +627,20 @@ double speck_fraction(const cv::Mat& kept, const cv::Mat& dist) {
   return total > 0 ? speck / total : 0;
 }
 
+// Ink is the minority: a light page (median luminance above 1/2) has dark ink.
+bool is_dark_ink(const Pixels& px) {
+  std::array<double, kBins> hist{};
+  px.add_to(hist);
+  const double total = static_cast<double>(px.img.rows) * px.img.cols;
+  double acc = 0;
+  int median = kBins - 1;
+  for (int i = 0; i < kBins; ++i) {
+    acc += hist[i];
+    if (acc >= 0.5 * total) { median = i; break; }
+  }
+  return total <= 0 || (median + 0.5) / kBins >= 0.5;
+}
+
 } // namespace
 
 bool looks_like_image(const std::string& path) {
@@ -678,6 +692,9 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     img.convertTo(f, CV_32F);
     img = f;
   }
+  // Which tone is ink is the whole page's: a crop of dense hatching or of a wide stroke can be
+  // mostly ink, and its own median would read it as light ink on a dark page.
+  const bool dark_page_ink = opt.mode != RasterMode::Gray || opt.polarity != Polarity::Auto || is_dark_ink(Pixels{img, 1.0});
   // Crop, then downscale.
   if (opt.crop.width > 0 || opt.crop.height > 0) {
     const cv::Rect r(opt.crop.x, opt.crop.y, opt.crop.width, opt.crop.height);
@@ -709,17 +726,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   bool dark_ink = true;
   if (opt.mode == RasterMode::Gray) {
     if (opt.polarity == Polarity::Auto) {
-      // Ink is the minority: a light page (median luminance above 1/2) has dark ink.
-      std::array<double, kBins> hist{};
-      px.add_to(hist);
-      const double total = static_cast<double>(img.rows) * img.cols;
-      double acc = 0;
-      int median = kBins - 1;
-      for (int i = 0; i < kBins; ++i) {
-        acc += hist[i];
-        if (acc >= 0.5 * total) { median = i; break; }
-      }
-      dark_ink = total <= 0 || (median + 0.5) / kBins >= 0.5;
+      dark_ink = dark_page_ink;
     } else {
       dark_ink = opt.polarity == Polarity::DarkInk;
     }
