@@ -19,12 +19,13 @@ reference's (the whole page's score if that region were right).
 import argparse
 import importlib.util
 import os
-import struct
 
 import numpy as np
 
-SAMPLES = ["la02_church", "la16_net", "sc_sandcastle", "hn_church", "ho_antenna", "hs_church", "hw_church",
-           "hg_net"]
+from eval_samples import SAMPLES, png_size
+
+# The samples drawn from vector references (kj01_ei's is an approximate skeleton).
+NAMES = [n for n, (inp, ref) in SAMPLES.items() if inp.endswith(".png") and ref == "gt_segments.txt"]
 
 
 def load_metrics(path):
@@ -32,11 +33,6 @@ def load_metrics(path):
     m = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(m)
     return m
-
-
-def png_size(path):
-    with open(path, "rb") as f:
-        return struct.unpack(">II", f.read(24)[16:24])
 
 
 def douglas_peucker(p, eps):
@@ -107,7 +103,7 @@ def main():
     ap.add_argument("--box", default="", help="X0,Y0,X1,Y1: a region of the page, with --output")
     a = ap.parse_args()
     M = load_metrics(a.metrics)
-    names = [n for n in SAMPLES if not a.only or n in a.only.split(",")]
+    names = [n for n in NAMES if not a.only or n in a.only.split(",")]
     if a.output and len(names) != 1:
         ap.error("--output needs exactly one sample in --only")
     for name in names:

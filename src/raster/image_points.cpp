@@ -694,7 +694,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   }
   // Which tone is ink is the whole page's: a crop of dense hatching or of a wide stroke can be
   // mostly ink, and its own median would read it as light ink on a dark page.
-  const bool dark_page_ink = opt.mode != RasterMode::Gray || opt.polarity != Polarity::Auto || is_dark_ink(Pixels{img, 1.0});
+  const bool detected_dark_ink = opt.mode != RasterMode::Gray || opt.polarity != Polarity::Auto || is_dark_ink(Pixels{img, 1.0});
   // Crop, then downscale.
   if (opt.crop.width > 0 || opt.crop.height > 0) {
     const cv::Rect r(opt.crop.x, opt.crop.y, opt.crop.width, opt.crop.height);
@@ -725,11 +725,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   bool have_mass_hist = false;
   bool dark_ink = true;
   if (opt.mode == RasterMode::Gray) {
-    if (opt.polarity == Polarity::Auto) {
-      dark_ink = dark_page_ink;
-    } else {
-      dark_ink = opt.polarity == Polarity::DarkInk;
-    }
+    dark_ink = opt.polarity == Polarity::Auto ? detected_dark_ink : opt.polarity == Polarity::DarkInk;
     if (opt.background_radius > 0) {
       cv::Mat lum(img.rows, img.cols, CV_32F);
       for_row_bands(img.rows, [&](int, int y0, int y1) {
