@@ -21,6 +21,7 @@ import importlib.util
 import os
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from eval_samples import SAMPLES, png_size
 
@@ -57,18 +58,11 @@ def douglas_peucker(p, eps):
 
 def simplified(M, segs, eps):
     """The segment set (n, 4) with each chain simplified within eps."""
-    index, verts, edges = {}, [], []
-    for s in segs:
-        ends = []
-        for x, y in ((s[0], s[1]), (s[2], s[3])):
-            key = (round(x, 3), round(y, 3))
-            if key not in index:
-                index[key] = len(verts)
-                verts.append((x, y))
-            ends.append(index[key])
-        if ends[0] != ends[1]:
-            edges.append(ends)
-    V, E = np.asarray(verts, float), np.asarray(edges, int)
+    # Ends closer than 1e-3 are one vertex, as in the metric's own graph (before it planarizes).
+    P = np.vstack([segs[:, :2], segs[:, 2:]])
+    k, lab = M._components(len(P), cKDTree(P).query_pairs(1e-3, output_type="ndarray"))
+    n = len(segs)
+    V, E = M._relabel(P, np.stack([np.arange(n), np.arange(n, 2 * n)], 1), lab, k)
     deg = np.bincount(E.ravel(), minlength=len(V))
     out = []
     for seq, closed in M._chains(V, E, deg):
@@ -108,8 +102,9 @@ def main():
         ap.error("--output needs exactly one sample in --only")
     for name in names:
         w, h = png_size(os.path.join(a.samples, name, "input.png"))
-        radius = 0.01 * np.hypot(w, h)  # the metric's default matching radius
-        ref = M.read_segments(os.path.join(a.samples, name, "gt_segments.txt"))
+        ref_path = os.path.join(a.samples, name, "gt_segments.txt")
+        ref = M.read_segments(ref_path)
+        radius, _ = M.kp_radius(ref_path, ref, (w, h))  # the metric's matching radius for the image
         kg = M.keypoints(ref)
         if not a.output:
             for eps in (float(e) for e in a.eps.split(",")):
