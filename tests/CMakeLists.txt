@@ -41,3 +41,12 @@ if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-check -DIMAGE=${PROJECT_SOURCE_DIR}/samples/la02_church.png
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
 endif()
+
+# Golden outputs: the bundled samples under several option sets hash to tests/golden/manifest.txt
+# (a change that means to change outputs regenerates it with golden.py --update in the same
+# commit). Not in the sanitizer build, whose other optimization level is not held to the bytes.
+if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME Golden.OutputsMatchTheManifest
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:otvec_cli>)
+endif()
