@@ -43,6 +43,7 @@ set(OTVEC_WARNINGS -Wall -Wextra)
 add_library(otvec
   src/io/point_set.cpp
   src/memory/huge_pages.cpp
+  src/memory/memory_limit.cpp
   src/transport/transport_cost.cpp
   src/transport/triangulation.cpp
   src/transport/engine.cpp
@@ -53,6 +54,7 @@ add_library(otvec
   src/raster/image_decode.cpp
   src/raster/image_allocator.cpp
   src/raster/image_header.cpp
+  src/raster/image_file.cpp
   src/raster/page_distance.cpp
   src/export/polylines.cpp
   src/export/page.cpp

@@ -15,6 +15,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.stroke_widths = o.contract = size % 3 != 0;
   o.background_radius = size % 5 == 0 ? 0 : 8;
   o.mode = size % 7 == 0 ? otvec::RasterMode::Gradient : otvec::RasterMode::Gray;
+  // Crops near int's limits (x + width must not wrap past the bounds check), and plain ones.
+  if (size % 11 == 0) o.crop = {2147483647 - static_cast<int>(size % 5), 0, 10, 10};
+  if (size % 13 == 0) o.crop = {static_cast<int>(size % 3), static_cast<int>(size % 4), 5, 2147483647};
+  if (size % 17 == 0) o.crop = {1, 1, 3, 3};
   try {
     const otvec::RasterPoints rp = otvec::decode_image_points(bytes, "fuzz", o);
     for (const otvec::WeightedPoint& p : rp.points.points)

@@ -33,6 +33,14 @@ otvec_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")
 add_dependencies(cli_test otvec_cli)
 
+# Hostile inputs through the command line; the timeout is the bound of the quadratic compare's test.
+add_executable(hostile_inputs_test hostile_inputs_test.cpp)
+target_compile_options(hostile_inputs_test PRIVATE ${OTVEC_WARNINGS})
+target_link_libraries(hostile_inputs_test PRIVATE otvec_test_helpers GTest::gtest_main)
+target_compile_definitions(hostile_inputs_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")
+add_dependencies(hostile_inputs_test otvec_cli)
+gtest_discover_tests(hostile_inputs_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # The installed package: a program outside the project finds it with find_package, links it and
 # reads an image through it (not with sanitizers or fuzzing, whose flags a consumer would need).
 if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)

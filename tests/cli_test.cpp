@@ -1,4 +1,5 @@
 // The otvec command line, run as a user would run it.
+#include "cli_run.h"
 #include "image_helpers.h"
 
 #include <gtest/gtest.h>
@@ -18,23 +19,6 @@ using namespace otvec::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Outcome {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-// Runs the binary with `args`, after the environment settings `env` ("NAME=value ...", may be empty).
-Outcome run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + std::string(OTVEC_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::string drawing(const TempDir& dir, const std::string& name = "drawing.png") {
   cv::Mat img(120, 160, CV_8UC1, cv::Scalar(255));

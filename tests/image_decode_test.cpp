@@ -209,11 +209,24 @@ TEST(ImageDecode, JpegsLeftToOpenCvReadAsOpenCvReadsThem) {
   expect_read_alike(cmyk, "CMYK");
   const std::vector<uint8_t> jpeg = make_jpeg({3, 2, 2, false, false, 0, 90}, 64, 48, 2);
   ASSERT_TRUE(otvec::detail::is_jpeg(jpeg));
-  // Cut short: in the header, in the scan (libjpeg warns and fills in), before the end marker.
-  for (size_t keep : {size_t{3}, size_t{40}, jpeg.size() / 2, jpeg.size() - 2}) {
+  // Cut short in the header: no image, as OpenCV says.
+  for (size_t keep : {size_t{3}, size_t{40}}) {
     const std::vector<uint8_t> cut(jpeg.begin(), jpeg.begin() + static_cast<std::ptrdiff_t>(keep));
     EXPECT_FALSE(decode_jpeg(cut, unused)) << keep;
     expect_read_alike(cut, "cut to " + std::to_string(keep) + " bytes");
+  }
+  // Cut short in the scan or before the end marker: libjpeg warns and fills the rest in; such a
+  // JPEG is read here (OpenCV would print libjpeg's warnings to stderr and leave the missing rows
+  // as they come), with a warning; with only the end marker missing, it is the whole file's image.
+  const cv::Mat whole = decode_image(jpeg);
+  for (size_t keep : {jpeg.size() / 2, jpeg.size() - 2}) {
+    const std::vector<uint8_t> cut(jpeg.begin(), jpeg.begin() + static_cast<std::ptrdiff_t>(keep));
+    EXPECT_FALSE(decode_jpeg(cut, unused)) << keep;  // (not without counting the warnings)
+    std::string warning;
+    const cv::Mat ours = decode_image(cut, &warning);
+    ASSERT_EQ(ours.size(), whole.size()) << keep;
+    EXPECT_NE(warning.find("cut short"), std::string::npos) << keep;
+    if (keep == jpeg.size() - 2) expect_same(ours, whole, "cut before the end marker");
   }
   // Bytes of the scan changed.
   std::vector<uint8_t> bad = jpeg;

@@ -5,6 +5,7 @@
 
 #include "cli_common.h"
 
+#include "otvec/atomic_file.h"
 #include "otvec/drawing_cost.h"
 #include "otvec/errors.h"
 #include "otvec/ink_compare.h"
@@ -16,11 +17,15 @@
 #include <cairo.h>
 #include <opencv2/imgproc.hpp>
 
+#include <dirent.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <csignal>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -101,8 +106,42 @@ int run_program(const std::vector<std::string>& args) {
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return 127;
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 128;
 }
+
+// How a run ended, for a message: "exit 3" or "killed by signal 11 (Segmentation fault)".
+std::string ending(int status) {
+  if (status > 128 && status < 128 + 65)
+    return "killed by signal " + std::to_string(status - 128) + " (" + strsignal(status - 128) + ")";
+  return "exit " + std::to_string(status);
+}
+
+// The scratch folder of --run, removed on every way out: a return, an exception, Ctrl-C.
+std::array<char, 4096> g_scratch{};
+void on_signal(int sig) {
+  if (g_scratch[0]) {
+    // (async-signal-safe: the folder holds only files, each removed by name by the walk below)
+    if (DIR* d = opendir(g_scratch.data())) {
+      const int fd = dirfd(d);
+      while (dirent* e = readdir(d))
+        if (e->d_name[0] != '.' || (e->d_name[1] && (e->d_name[1] != '.' || e->d_name[2]))) unlinkat(fd, e->d_name, 0);
+      closedir(d);
+    }
+    rmdir(g_scratch.data());
+  }
+  otvec::remove_partial_outputs();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+struct Scratch {
+  fs::path path;
+  ~Scratch() {
+    if (path.empty()) return;
+    g_scratch[0] = 0;
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 
 std::vector<std::string> split_words(const std::string& s) {
   std::vector<std::string> out;
@@ -117,22 +156,19 @@ std::string self_path(const char* argv0) {
   return ec ? std::string(argv0) : p.string();
 }
 
-// Writes through a temporary file renamed into place: no partial file on failure.
-template <class Write>
-void write_file(const std::string& path, Write&& write) {
-  const std::string temp = path + ".otvec-tmp" + fs::path(path).extension().string();
-  bool ok = false;
+// Writes through an exclusive temporary file renamed into place: no partial file on failure,
+// and no file but `path` touched.
+void write_file(const std::string& path, const std::string& bytes) {
   try {
-    ok = write(temp);
-  } catch (...) {
-    ok = false;
+    otvec::write_file_atomically(path, bytes);
+  } catch (const otvec::IoError& e) {
+    throw Failure{kOutput, e.what()};
   }
-  std::error_code ec;
-  if (ok) fs::rename(temp, path, ec);
-  if (!ok || ec) {
-    fs::remove(temp, ec);
-    throw Failure{kOutput, "cannot write '" + path + "'"};
-  }
+}
+
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
 }
 
 std::string fixed(double v, int digits) {
@@ -169,7 +205,7 @@ void print_table(const std::vector<Row>& rows, double radius, double total_mass,
 }
 
 // The image in light gray, each result's ink in its own color, and a legend.
-bool write_overlay(const std::string& path, const otvec::InkMask& image_ink, const std::vector<Row>& rows) {
+std::string overlay_png(const otvec::InkMask& image_ink, const std::vector<Row>& rows) {
   static const cv::Scalar palette[] = {{40, 40, 220}, {200, 90, 20}, {40, 160, 40}, {0, 140, 255}, {160, 40, 160}, {140, 140, 0}};
   cv::Mat canvas(image_ink.height, image_ink.width, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int y = 0; y < canvas.rows; ++y)
@@ -210,9 +246,11 @@ bool write_overlay(const std::string& path, const otvec::InkMask& image_ink, con
   cv::cvtColor(canvas, bgrx, cv::COLOR_BGR2BGRA);
   cairo_surface_t* surface = cairo_image_surface_create_for_data(bgrx.data, CAIRO_FORMAT_RGB24, bgrx.cols, bgrx.rows,
                                                                  static_cast<int>(bgrx.step));
-  const bool ok = cairo_surface_write_to_png(surface, path.c_str()) == CAIRO_STATUS_SUCCESS;
+  std::string bytes;
+  const bool ok = cairo_surface_write_to_png_stream(surface, append, &bytes) == CAIRO_STATUS_SUCCESS;
   cairo_surface_destroy(surface);
-  return ok;
+  if (!ok) throw Failure{kOutput, "cannot make the overlay PNG"};
+  return bytes;
 }
 
 // A PBM (P4) of the image's ink for potrace (ink black).
@@ -276,6 +314,7 @@ int compare(const Options& o, const char* argv0) {
   };
   std::vector<Input> inputs;
   for (const std::string& r : o.results) inputs.push_back({fs::path(r).filename().string(), r, std::nullopt});
+  Scratch scratch_folder;
   fs::path scratch;
   if (!tools.empty()) {
     if (!o.keep.empty()) {
@@ -286,7 +325,8 @@ int compare(const Options& o, const char* argv0) {
     } else {
       std::string tmpl = (fs::temp_directory_path() / "otvec-compare-XXXXXX").string();
       if (!mkdtemp(tmpl.data())) throw Failure{kOutput, "cannot make a temporary folder"};
-      scratch = tmpl;
+      scratch = scratch_folder.path = tmpl;
+      std::snprintf(g_scratch.data(), g_scratch.size(), "%s", tmpl.c_str());
     }
   }
   const std::string stem = fs::path(o.image).stem().string();
@@ -315,7 +355,7 @@ int compare(const Options& o, const char* argv0) {
     const int status = run_program(cmd);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (status != 0 || !fs::exists(out)) {
-      std::cerr << "otvec compare: " << tool << " failed on '" << o.image << "' (exit " << status << "); skipped\n";
+      std::cerr << "otvec compare: " << tool << " failed on '" << o.image << "' (" << ending(status) << "); skipped\n";
       continue;
     }
     inputs.push_back({tool, out, seconds});
@@ -386,18 +426,14 @@ int compare(const Options& o, const char* argv0) {
     if (json_to_stdout) {
       std::cout << text;
     } else {
-      write_file(o.json, [&](const std::string& temp) {
-        std::ofstream f(temp);
-        f << text;
-        return static_cast<bool>(f.flush());
-      });
+      write_file(o.json, text);
     }
   }
   if (!o.overlay.empty()) {
     std::string ext = fs::path(o.overlay).extension().string();
     for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".png") throw Failure{kUsage, "--overlay '" + o.overlay + "': the overlay is a .png file"};
-    write_file(o.overlay, [&](const std::string& temp) { return write_overlay(temp, image_ink, rows); });
+    write_file(o.overlay, overlay_png(image_ink, rows));
   }
   return kOk;
 }
@@ -435,6 +471,8 @@ int compare_main(int argc, char** argv) {
     std::cerr << "otvec compare: " << e.what() << "\n(see otvec compare --help)\n";
     return kUsage;
   }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     return compare(o, argv[0]);
   } catch (const Failure& f) {

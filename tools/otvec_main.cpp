@@ -7,6 +7,7 @@
 #include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
 #include "otvec/export.h"
+#include "otvec/memory_limit.h"
 #include "otvec/point_set.h"
 #include "otvec/polylines.h"
 #include "otvec/raster.h"
@@ -22,7 +23,10 @@
 #include <atomic>
 #include <random>
 #include <chrono>
+#include <cmath>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -80,7 +84,7 @@ struct Settings {
   size_t max_points = 0;
   std::string crop;
   double scale = 1;
-  uint64_t max_pixels = 400'000'000;
+  uint64_t max_pixels = otvec::RasterOptions{}.max_pixels;
   double max_memory_mb = 0;
   // exporter
   std::string stroke_width = "auto";
@@ -117,7 +121,7 @@ otvec::PixelRect parse_crop(const std::string& s) {
   std::istringstream in(s);
   if (!(in >> r.x >> c1 >> r.y >> c2 >> r.width >> c3 >> r.height) || c1 != ',' || c2 != ',' || c3 != ',' ||
       !in.eof() || r.width <= 0 || r.height <= 0)
-    throw Failure{kUsage, "--crop '" + s + "': expected X,Y,W,H with W, H > 0"};
+    throw Failure{kUsage, "--crop '" + printable(s, 40) + "': expected X,Y,W,H with W, H > 0"};
   return r;
 }
 
@@ -141,6 +145,7 @@ otvec::RasterOptions raster_options(const Settings& s) {
   if (!s.crop.empty()) o.crop = parse_crop(s.crop);
   o.scale = s.scale;
   o.max_pixels = s.max_pixels;
+  o.max_memory = s.max_memory_mb > 0 ? static_cast<uint64_t>(std::min(s.max_memory_mb, 1.7e13) * 1048576.0) : 0;
   return o;
 }
 
@@ -165,6 +170,18 @@ struct Progress {
     say(line);
   }
 };
+
+// Writes all of `bytes` to standard output, checked (a closed pipe or a full disk is an error).
+void write_stdout(const std::string& bytes) {
+  std::cout.flush();
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(1, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Failure{kOutput, std::string("cannot write to standard output: ") + std::strerror(n < 0 ? errno : EIO)};
+    done += static_cast<size_t>(n);
+  }
+}
 
 std::string with_level(const std::string& path, size_t level) {
   fs::path p(path);
@@ -203,6 +220,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
       ink_pixels = rp.kept_pixels;
       mask = std::move(rp.mask);
       image = true;
+      for (const std::string& w : rp.warnings) say("otvec: warning: " + w + "\n");
     }
   } catch (const otvec::IoError& e) {
     throw Failure{kBadInput, e.what()};
@@ -212,8 +230,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   const auto t1 = Clock::now();
   // The engine needs about kEngineBytesPerPoint per point (measured by otvec-bench at 10^6
   // points); refuse clearly rather than be killed.
-  const double limit_mb = s.max_memory_mb > 0 ? s.max_memory_mb
-                                              : 0.8 * sysconf(_SC_PHYS_PAGES) * (sysconf(_SC_PAGESIZE) / 1048576.0);
+  const double limit_mb = s.max_memory_mb > 0 ? s.max_memory_mb : otvec::default_memory_limit() / 1048576.0;
   const double need_mb = input.points.size() * kEngineBytesPerPoint / 1048576.0;
   if (need_mb > limit_mb)
     throw Failure{kBadInput, progress.name + ": " + std::to_string(input.points.size()) + " points need about " +
@@ -308,8 +325,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
     for (const auto& [path, format] : job.outputs) {
       try {
         if (path == "-") {
-          otvec::write_svg(std::cout, in, xo);
-          std::cout.flush();
+          write_stdout(otvec::result_bytes(format, in, xo));
         } else {
           otvec::write_result(level ? with_level(path, level) : path, format, in, xo);
         }
@@ -317,6 +333,8 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
         throw Failure{kOutput, e.what()};
       } catch (const otvec::InvalidInput& e) {
         throw Failure{kUsage, e.what()};
+      } catch (const std::runtime_error& e) {
+        throw Failure{kOutput, (path == "-" ? std::string("standard output") : path) + ": " + e.what()};
       }
     }
   };
@@ -379,6 +397,53 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   return j;
 }
 
+// Every value checked before any work: a usage error is found in the arguments, not after
+// the reconstruction (--color red), and no value is silently replaced by a default (NaN).
+void check_values(const CLI::App& app, const Settings& s) {
+  auto given = [&](const char* name) { return app.count(name) > 0; };
+  auto at_least_0 = [&](const char* name, double v) {
+    if (given(name) && !(v >= 0 && std::isfinite(v))) throw Failure{kUsage, std::string(name) + " must be a finite number >= 0"};
+  };
+  at_least_0("--tolerance", s.tolerance);
+  at_least_0("--tangential-tolerance", s.tangential_tolerance);
+  at_least_0("--merge-cell", s.merge_cell);
+  at_least_0("--relevance", s.relevance);
+  at_least_0("--component-relevance", s.component_relevance);
+  at_least_0("--max-width", s.max_width);
+  at_least_0("--min-dot-mass", s.min_dot_mass);
+  at_least_0("--blur", s.blur);
+  at_least_0("--flatten", s.flatten);
+  if (given("--init-cell") && !(std::isfinite(s.init_cell) && (s.init_cell >= 0 || s.init_cell == -1)))
+    throw Failure{kUsage, "--init-cell must be a finite number >= 0, or -1"};
+  if (!(s.scale > 0 && s.scale <= 1)) throw Failure{kUsage, "--scale must be in (0, 1]"};
+  if (!(s.dpi > 0 && std::isfinite(s.dpi))) throw Failure{kUsage, "--dpi must be a finite number > 0"};
+  if (given("--max-memory") && !(s.max_memory_mb > 0 && std::isfinite(s.max_memory_mb)))
+    throw Failure{kUsage, "--max-memory must be a number of MB > 0"};
+  constexpr unsigned kMaxThreads = 256;
+  if (s.threads > kMaxThreads) throw Failure{kUsage, "--threads must be at most " + std::to_string(kMaxThreads)};
+  if (s.jobs < 0 || s.jobs > static_cast<int>(kMaxThreads))
+    throw Failure{kUsage, "-j/--jobs must be between 0 and " + std::to_string(kMaxThreads)};
+  if (s.stroke_width != "auto") {
+    size_t used = 0;
+    double w = -1;
+    try {
+      w = std::stod(s.stroke_width, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != s.stroke_width.size() || !(w > 0 && std::isfinite(w)))
+      throw Failure{kUsage, "--stroke-width '" + printable(s.stroke_width, 40) + "': expected a number > 0 or auto"};
+  }
+  auto color = [](const char* name, const std::string& c) {
+    if (c.size() != 7 || c[0] != '#' || c.find_first_not_of("0123456789abcdefABCDEF", 1) != std::string::npos)
+      throw Failure{kUsage, std::string(name) + " '" + printable(c, 40) + "': expected #rrggbb"};
+  };
+  color("--color", s.color);
+  if (!s.background.empty()) color("--background", s.background);
+  if (!s.crop.empty()) parse_crop(s.crop);
+  otvec::RasterOptions probe;
+  set_polarity_and_threshold(false, false, s.threshold, probe);
+}
+
 void on_signal(int sig) {
   otvec::remove_partial_outputs();
   std::signal(sig, SIG_DFL);
@@ -433,7 +498,8 @@ int main(int argc, char** argv) {
   app.add_option("--mode", s.mode, "gray: ink darkness; gradient: gradient magnitude (photos)")
       ->check(CLI::IsMember({"gray", "gradient"}))->capture_default_str()->group(fe);
   app.add_flag("--invert", s.invert, "light ink on a dark background (default: detected)")->group(fe);
-  app.add_flag("--no-invert", s.no_invert, "dark ink on a light background (default: detected)")->group(fe);
+  app.add_flag("--no-invert", s.no_invert, "dark ink on a light background (default: detected)")->group(fe)
+      ->excludes("--invert");
   app.add_option("--threshold", s.threshold, "drop pixels whose mass is below T in [0, 1], otsu, or none")->capture_default_str()->group(fe);
   app.add_flag("--binary", s.binary, "kept pixels get mass 1")->group(fe);
   app.add_option("--blur", s.blur, "gradient mode: Gaussian blur sigma in pixels")->group(fe);
@@ -442,13 +508,14 @@ int main(int argc, char** argv) {
                                          "(uneven light, paper tone; 0: off)")->capture_default_str()->group(fe);
   app.add_option("--merge-cell", s.merge_cell, "merge the points contracted within one cell of side C pixels into one "
                                                "(default: 0.25 on images of more than 200,000 ink pixels; 0: off)")
-      ->check(CLI::NonNegativeNumber)->group(fe);
+      ->group(fe);
   app.add_option("--max-points", s.max_points, "keep a seeded random subset of at most N points")->group(fe);
   app.add_option("--crop", s.crop, "read only the rectangle X,Y,W,H of the image (which tone is ink is still detected on the whole image)")->group(fe);
   app.add_option("--scale", s.scale, "downscale the image by F in (0, 1]")->capture_default_str()->group(fe);
   app.add_option("--max-pixels", s.max_pixels, "refuse images with more pixels (decompression bombs)")->capture_default_str()->group(fe);
   app.add_option("--max-memory", s.max_memory_mb, "refuse inputs the engine would need more MB for "
-                                                  "(about 400 bytes a point; default: 80% of the memory)")->group(fe);
+                                                  "(images: about 16 bytes a pixel to read; the engine about 400 bytes a point; default: half the memory, "
+                                                  "or of the cgroup's or ulimit's limit)")->group(fe);
 
   auto* ex = "Exporter";
   app.add_option("--stroke-width", s.stroke_width, "line width in input units, or auto (each line as wide as its ink)")
@@ -473,8 +540,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "otvec: " << e.what() << "\n(see otvec --help)\n";
+    std::cerr << "otvec: " << printable(e.what(), 300) << "\n(see otvec --help)\n";
     return kUsage;
+  }
+  try {
+    check_values(app, s);
+  } catch (const Failure& f) {
+    std::cerr << "otvec: " << f.message << "\n";
+    return f.code;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -485,7 +558,7 @@ int main(int argc, char** argv) {
     std::vector<otvec::Format> forced;
     for (const std::string& f : s.formats) {
       auto fmt = otvec::format_from_name(f);
-      if (!fmt) throw Failure{kUsage, "-f '" + f + "': unknown format (svg pdf ps eps png txt json dxf)"};
+      if (!fmt) throw Failure{kUsage, "-f '" + printable(f, 40) + "': unknown format (svg pdf ps eps png txt json dxf)"};
       forced.push_back(*fmt);
     }
     if (s.vertices < 0) throw Failure{kUsage, "-n/--vertices must be >= 0 (0: stop by --tolerance)"};
@@ -507,7 +580,7 @@ int main(int argc, char** argv) {
           job.outputs.push_back({(fs::path(s.out_dir) / (stem + "." + otvec::format_extension(f))).string(), f});
       } else if (!s.outputs.empty()) {
         for (const std::string& o : s.outputs) {
-          if (o == "-") { job.outputs.push_back({o, otvec::Format::Svg}); continue; }
+          if (o == "-") { job.outputs.push_back({o, forced.empty() ? otvec::Format::Svg : forced[0]}); continue; }
           std::optional<otvec::Format> f = forced.empty() ? otvec::format_from_path(o) : std::optional(forced[0]);
           if (!f) throw Failure{kUsage, "-o '" + o + "': unknown extension; use -f FORMAT"};
           job.outputs.push_back({o, *f});
@@ -516,6 +589,12 @@ int main(int argc, char** argv) {
         const otvec::Format f = forced.empty() ? otvec::Format::Svg : forced[0];
         const std::string base = in == "-" ? "stdin" : (fs::path(in).parent_path() / fs::path(in).stem()).string();
         job.outputs.push_back({base + "." + otvec::format_extension(f), f});
+      }
+      // Writing the result over the input (otvec img.png -f png) would lose the input.
+      for (const auto& [path, format] : job.outputs) {
+        std::error_code ec;
+        if (path != "-" && in != "-" && fs::equivalent(in, path, ec))
+          throw Failure{kUsage, "the output '" + path + "' is the input '" + in + "': name another with -o or -O"};
       }
       jobs.push_back(job);
     }
@@ -537,10 +616,13 @@ int main(int argc, char** argv) {
         stats[i] = run_one(s, jobs[i], tty && workers == 1);
       } catch (const Failure& f) {
         codes[i] = f.code;
-        say("otvec: " + f.message + "\n");
+        say("otvec: " + printable(f.message) + "\n");
+      } catch (const std::bad_alloc&) {
+        codes[i] = kBadInput;
+        say("otvec: " + printable(jobs[i].input) + ": out of memory (try --max-points, --scale or a smaller input)\n");
       } catch (const std::exception& e) {
         codes[i] = kBadInput;
-        say("otvec: " + jobs[i].input + ": " + e.what() + "\n");
+        say("otvec: " + printable(jobs[i].input + ": " + e.what()) + "\n");
       }
     }
   };
@@ -559,9 +641,10 @@ int main(int argc, char** argv) {
     if (s.stats == "-") {
       std::cerr << text;
     } else {
-      std::ofstream f(s.stats);
-      if (!(f << text)) {
-        std::cerr << "otvec: cannot write stats to '" << s.stats << "'\n";
+      try {
+        otvec::write_file_atomically(s.stats, text);
+      } catch (const otvec::IoError& e) {
+        std::cerr << "otvec: " << e.what() << "\n";
         return kOutput;
       }
     }

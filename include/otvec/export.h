@@ -3,6 +3,7 @@
 //! Writing a reconstruction as line art (SVG, PDF, PS, EPS, PNG through cairo) or as data
 //! (segments text, JSON, DXF). Exporters see only the plain Reconstruction.
 
+#include "otvec/atomic_file.h"
 #include "otvec/point_set.h"
 #include "otvec/reconstruct.h"
 
@@ -57,8 +58,9 @@ struct ExportInput {
 //! \throw IoError naming the path when it cannot be written
 void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& options);
 
-//! Removes the temporary files of writes still under way (async-signal-safe: for Ctrl-C handlers).
-void remove_partial_outputs() noexcept;
+//! \brief The bytes of the result in `format` (what write_result writes; for standard output).
+//! \throw InvalidInput for bad options, std::runtime_error when cairo fails
+std::string result_bytes(Format format, const ExportInput& in, const ExportOptions& options);
 
 //! Writes the result as SVG to a stream (for standard output).
 void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& options);

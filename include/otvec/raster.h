@@ -54,7 +54,8 @@ struct RasterOptions {
   uint64_t seed = 1;                            //!< seed of the subset
   PixelRect crop;                               //!< region to read (width 0: the whole image); Polarity::Auto still looks at the whole image
   double scale = 1;                             //!< downscale factor in (0, 1]
-  uint64_t max_pixels = 400'000'000;            //!< refuse larger images (decompression bombs)
+  uint64_t max_pixels = 250'000'000;            //!< refuse larger images before decoding them (decompression bombs; an A1 page at 600 dpi is 140 million)
+  uint64_t max_memory = 0;                      //!< refuse images whose file or reading needs more bytes (0: default_memory_limit())
 };
 
 //! Points from an image, with the threshold that was used.
@@ -65,6 +66,7 @@ struct RasterPoints {
   size_t kept_pixels = 0;   //!< pixels above the threshold, before max_points
   double speck_fraction = 0; //!< with stroke widths: share of kept pixels in specks (blobs no longer than twice their width)
   InkMask mask;             //!< with stroke widths: the kept pixels with their darkness (their mass before pixel area), pinholes filled
+  std::vector<std::string> warnings;  //!< what the user should know (a truncated JPEG), each naming the file
 };
 
 //! \brief Reads an image file (any format OpenCV reads: PNG, JPEG, TIFF, BMP, PGM/PPM, WebP;

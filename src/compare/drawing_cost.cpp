@@ -141,14 +141,22 @@ public:
       const EdgeCost c = edge_cost(samples_, len, {0, 0}, scratch_);
       return std::pair{c, to_a_[lo] + to_b_[hi] + c.total()};
     };
+    // Points peel off either end to its endpoint while that lowers the cost: in steps of
+    // `step` points, halved when neither end gains, down to one point. Each evaluation is
+    // O(n), and there are O(kSteps log n) of them, not O(n) (one point a step was quadratic:
+    // 43 s for a segment in a corner of a 1500 x 489 page).
+    constexpr size_t kSteps = 64;
     size_t lo = 0, hi = n;
     auto [best_edge, best] = evaluate(lo, hi);
-    while (hi - lo > 1) {
-      auto [ca, ta] = evaluate(lo + 1, hi);
-      auto [cb, tb] = evaluate(lo, hi - 1);
-      if (std::min(ta, tb) >= best) break;
-      if (ta <= tb) { ++lo; best = ta; best_edge = ca; }
-      else { --hi; best = tb; best_edge = cb; }
+    for (size_t step = std::max<size_t>(1, n / kSteps);; step /= 2) {
+      while (hi - lo > step) {
+        auto [ca, ta] = evaluate(lo + step, hi);
+        auto [cb, tb] = evaluate(lo, hi - step);
+        if (std::min(ta, tb) >= best) break;
+        if (ta <= tb) { lo += step; best = ta; best_edge = ca; }
+        else { hi -= step; best = tb; best_edge = cb; }
+      }
+      if (step == 1) break;
     }
     SegmentPlan out;
     if (endpoint <= best) {

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 
@@ -21,8 +23,16 @@ InkMask render_svg_ink(const std::string& path, int width, int height) {
   if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
   if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read '" + path + "': it is a folder");
   if (width <= 0 || height <= 0) throw InvalidInput("cannot render '" + path + "' at a zero size");
+  // The SVG is read here and given to librsvg as data with no base file: an untrusted drawing's
+  // references (<image href="x.png">, <xi:include>) then have nothing to resolve against, and
+  // librsvg loads no other file (data: URLs inside it still work).
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open '" + path + "': not readable");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError("cannot read '" + path + "': read error");
   GError* err = nullptr;
-  std::unique_ptr<RsvgHandle, void (*)(gpointer)> handle(rsvg_handle_new_from_file(path.c_str(), &err), g_object_unref);
+  std::unique_ptr<RsvgHandle, void (*)(gpointer)> handle(
+      rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(bytes.data()), bytes.size(), &err), g_object_unref);
   if (!handle) {
     const std::string why = err && err->message ? err->message : "not an SVG file";
     if (err) g_error_free(err);

@@ -482,6 +482,12 @@ SvgDrawing read_svg_drawing(const std::string& path, double image_width, double 
   bool filled = true;  // SVG's initial fill is black
   if (auto fill = property(root, "fill")) filled = *fill != "none" && *fill != "transparent";
   walk(root, fit * parse_transform(root->Attribute("transform")), filled, out);
+  // A number out of a double's range (L 1e400) or a transform that overflows: refused here,
+  // not met later as a page of infinite size.
+  auto finite = [](Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); };
+  bool ok = std::all_of(out.dots.begin(), out.dots.end(), finite);
+  for (const SvgPolyline& l : out.polylines) ok = ok && std::all_of(l.points.begin(), l.points.end(), finite);
+  if (!ok) throw InvalidInput("'" + path + "': a coordinate is out of range (infinite, or over 1.8e308 after its transforms)");
   return out;
 }
 

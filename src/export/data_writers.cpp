@@ -6,39 +6,26 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
+#include <ostream>
 #include <iomanip>
 #include <stdexcept>
 
 namespace otvec::detail {
 namespace {
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot open for writing");
-  out << std::setprecision(10);
-  return out;
-}
-
-void close_out(std::ofstream& out) {
-  out.close();
-  if (!out) throw std::runtime_error("write error (disk full?)");
-}
-
 double finite_or_max(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::max(); }
 
 } // namespace
 
-void write_segments(const std::string& path, const Reconstruction& r) {
-  std::ofstream out = open_out(path);
+void write_segments(std::ostream& out, const Reconstruction& r) {
+  out << std::setprecision(10);
   for (const ResultEdge& e : r.edges) {
     const Vec2 a = r.vertices[e.a], b = r.vertices[e.b];
     out << a.x << ' ' << a.y << ' ' << b.x << ' ' << b.y << '\n';
   }
-  close_out(out);
 }
 
-void write_json(const std::string& path, const ExportInput& in) {
+void write_json(std::ostream& out, const ExportInput& in) {
   const Reconstruction& r = in.result;
   nlohmann::ordered_json j;
   j["source"] = in.source_name;
@@ -67,16 +54,13 @@ void write_json(const std::string& path, const ExportInput& in) {
   j["normal_cost"] = r.normal_cost;
   j["tangential_cost"] = r.tangential_cost;
   j["total_mass"] = r.total_mass;
-  std::ofstream out = open_out(path);
   out << j.dump(1) << '\n';
-  close_out(out);
 }
 
-void write_dxf(const std::string& path, const ExportInput& in) {
+void write_dxf(std::ostream& out, const ExportInput& in) {
   const Reconstruction& r = in.result;
   const bool flip = in.input.has_frame();
   const double h = in.input.height;
-  std::ofstream out = open_out(path);
   out << std::setprecision(12);
   out << "0\nSECTION\n2\nHEADER\n9\n$ACADVER\n1\nAC1015\n9\n$INSUNITS\n70\n0\n0\nENDSEC\n";
   out << "0\nSECTION\n2\nENTITIES\n";
@@ -94,7 +78,6 @@ void write_dxf(const std::string& path, const ExportInput& in) {
         << "100\nAcDbPoint\n10\n" << v.position.x << "\n20\n" << (flip ? h - v.position.y : v.position.y) << "\n30\n0\n";
   }
   out << "0\nENDSEC\n0\nEOF\n";
-  close_out(out);
 }
 
 } // namespace otvec::detail

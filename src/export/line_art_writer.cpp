@@ -1,6 +1,6 @@
 // Line art through cairo: SVG, PDF, PS, EPS and PNG, plus the dispatch of every format.
 #include "export/data_writers.h"
-#include "export/safe_file.h"
+#include "otvec/atomic_file.h"
 #include "otvec/errors.h"
 #include "otvec/export.h"
 #include "otvec/polylines.h"
@@ -241,14 +241,21 @@ cairo_status_t paint(cairo_surface_t* s, const View& v, const ExportInput& in, c
   return st;
 }
 
-void write_vector(const std::string& file, Format f, const ExportInput& in, const ExportOptions& opt) {
+// cairo's stream writer: appends to a string.
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+std::string vector_bytes(Format f, const ExportInput& in, const ExportOptions& opt) {
   const View v = make_view(in, opt);
+  std::string bytes;
   cairo_surface_t* s = nullptr;
   switch (f) {
-    case Format::Pdf: s = cairo_pdf_surface_create(file.c_str(), v.w_pt(), v.h_pt()); break;
+    case Format::Pdf: s = cairo_pdf_surface_create_for_stream(append, &bytes, v.w_pt(), v.h_pt()); break;
     case Format::Ps:
     case Format::Eps:
-      s = cairo_ps_surface_create(file.c_str(), v.w_pt(), v.h_pt());
+      s = cairo_ps_surface_create_for_stream(append, &bytes, v.w_pt(), v.h_pt());
       if (f == Format::Eps) cairo_ps_surface_set_eps(s, 1);
       break;
     default: throw std::logic_error("not a vector format");
@@ -259,17 +266,20 @@ void write_vector(const std::string& file, Format f, const ExportInput& in, cons
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(s);
   cairo_surface_destroy(s);
   check(st, "cairo failed");
+  return bytes;
 }
 
-void write_png(const std::string& file, const ExportInput& in, const ExportOptions& opt) {
+std::string png_bytes(const ExportInput& in, const ExportOptions& opt) {
   const View v = make_view(in, opt);
   const int w = std::max(1, static_cast<int>(std::ceil(v.w_pt()))), h = std::max(1, static_cast<int>(std::ceil(v.h_pt())));
   cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
   check(cairo_surface_status(s), "cannot create the image");
+  std::string bytes;
   cairo_status_t st = paint(s, v, in, opt, true);
-  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png(s, file.c_str());
+  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png_stream(s, append, &bytes);
   cairo_surface_destroy(s);
-  check(st, "cannot write the PNG");
+  check(st, "cannot make the PNG");
+  return bytes;
 }
 
 } // namespace
@@ -283,31 +293,40 @@ void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& op
   if (!out) throw IoError("cannot write SVG: write error");
 }
 
+std::string result_bytes(Format format, const ExportInput& in, const ExportOptions& opt) {
+  switch (format) {
+    case Format::Pdf:
+    case Format::Ps:
+    case Format::Eps: return vector_bytes(format, in, opt);
+    case Format::Png: return png_bytes(in, opt);
+    default: break;
+  }
+  std::ostringstream out;
+  switch (format) {
+    case Format::Svg: write_svg(out, in, opt); break;
+    case Format::Txt: detail::write_segments(out, in.result); break;
+    case Format::Json: detail::write_json(out, in); break;
+    case Format::Dxf: detail::write_dxf(out, in); break;
+    default: break;
+  }
+  return std::move(out).str();
+}
+
 void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& opt) {
   // Check the options before touching the file system.
   make_view(in, opt);
   check_caps(opt.round_caps);
   if (!opt.background.empty()) parse_color(opt.background);
   parse_color(opt.color);
-  detail::write_atomically(path, [&](const std::string& temp) {
-    switch (format) {
-      case Format::Svg: {
-        std::ofstream f(temp);
-        if (!f) throw std::runtime_error("cannot open for writing");
-        write_svg(f, in, opt);
-        f.close();
-        if (!f) throw std::runtime_error("write error (disk full?)");
-        break;
-      }
-      case Format::Pdf:
-      case Format::Ps:
-      case Format::Eps: write_vector(temp, format, in, opt); break;
-      case Format::Png: write_png(temp, in, opt); break;
-      case Format::Txt: detail::write_segments(temp, in.result); break;
-      case Format::Json: detail::write_json(temp, in); break;
-      case Format::Dxf: detail::write_dxf(temp, in); break;
-    }
-  });
+  std::string bytes;
+  try {
+    bytes = result_bytes(format, in, opt);
+  } catch (const std::bad_alloc&) {
+    throw IoError("cannot write '" + path + "': out of memory");
+  } catch (const std::runtime_error& e) {
+    throw IoError("cannot write '" + path + "': " + e.what());
+  }
+  write_file_atomically(path, bytes);
 }
 
 } // namespace otvec

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <fstream>
@@ -44,16 +45,33 @@ int split_fields(std::string_view line, std::string_view fields[4]) {
   throw InvalidInput("cannot read '" + name + "': line " + std::to_string(line_no) + ": " + what);
 }
 
+// A token for a message: at most 40 bytes, control bytes escaped.
+std::string shown(std::string_view f) {
+  std::string out;
+  for (size_t i = 0; i < f.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(f[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (f.size() > 40) out += "... (" + std::to_string(f.size()) + " bytes)";
+  return out;
+}
+
 double parse_number(std::string_view f, const std::string& name, size_t line_no, const char* what) {
   double v = 0;
   const char* b = f.data();
   const char* e = f.data() + f.size();
   if (b != e && *b == '+') ++b;
   auto [ptr, ec] = std::from_chars(b, e, v);
-  if (ec == std::errc::result_out_of_range) fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is out of range");
+  if (ec == std::errc::result_out_of_range) fail(name, line_no, std::string(what) + " '" + shown(f) + "' is out of range");
   if (ec != std::errc() || ptr != e)
-    fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is not a number");
-  if (!std::isfinite(v)) fail(name, line_no, std::string(what) + " '" + std::string(f) + "' is not finite");
+    fail(name, line_no, std::string(what) + " '" + shown(f) + "' is not a number");
+  if (!std::isfinite(v)) fail(name, line_no, std::string(what) + " '" + shown(f) + "' is not finite");
   return v;
 }
 
@@ -78,7 +96,7 @@ PointSet read_point_set(std::istream& in, const std::string& name, size_t max_po
     p.y = parse_number(fields[1], name, line_no, "y");
     if (n == 3) {
       p.mass = parse_number(fields[2], name, line_no, "mass");
-      if (!(p.mass > 0)) fail(name, line_no, "mass " + std::string(fields[2]) + " is not positive");
+      if (!(p.mass > 0)) fail(name, line_no, "mass " + shown(fields[2]) + " is not positive");
     }
     // Reservoir sampling (algorithm R) when the set is capped: a uniform subset, streamed.
     ++seen;

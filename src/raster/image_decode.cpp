@@ -158,7 +158,7 @@ bool read_jpeg(jpeg_decompress_struct& cinfo, JpegErrors& errors, cv::Mat& img) 
     jpeg_read_scanlines(&cinfo, &row, 1);
   }
   jpeg_finish_decompress(&cinfo);
-  return errors.warnings == 0;
+  return true;
 }
 
 } // namespace
@@ -167,7 +167,7 @@ bool is_jpeg(const std::vector<uint8_t>& bytes) {
   return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
 }
 
-bool decode_jpeg(const std::vector<uint8_t>& bytes, cv::Mat& img) {
+bool decode_jpeg(const std::vector<uint8_t>& bytes, cv::Mat& img, int* warnings) {
   jpeg_decompress_struct cinfo{};
   JpegErrors errors{};
   cinfo.err = jpeg_std_error(&errors.mgr);
@@ -175,8 +175,11 @@ bool decode_jpeg(const std::vector<uint8_t>& bytes, cv::Mat& img) {
   errors.mgr.emit_message = jpeg_on_message;
   jpeg_create_decompress(&cinfo);
   jpeg_mem_src(&cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
-  const bool ok = read_jpeg(cinfo, errors, img);
+  // Decoded with warnings (corrupt data libjpeg went on past, a file cut short): kept when the
+  // caller counts them, as OpenCV would decode it the same way (and print them to stderr).
+  const bool ok = read_jpeg(cinfo, errors, img) && (warnings || errors.warnings == 0);
   if (!ok) img.release();
+  if (warnings) *warnings = ok ? errors.warnings : 0;
   jpeg_destroy_decompress(&cinfo);
   return ok;
 }
@@ -205,13 +208,18 @@ cv::Mat decode_png(const std::vector<uint8_t>& bytes) {
   return img;
 }
 
-cv::Mat decode_image(const std::vector<uint8_t>& bytes) {
+cv::Mat decode_image(const std::vector<uint8_t>& bytes, std::string* warning) {
   uint64_t w = 0, h = 0;
   const bool sized = image_header_size(bytes, w, h);
   const bool within = sized && w <= kMaxSide && h <= kMaxSide && w * h <= kMaxPixels;
   if (is_png(bytes) && (within || !sized)) return decode_png(bytes);  // (no size: libpng fails on it)
   cv::Mat img;
-  if (is_jpeg(bytes) && within && decode_jpeg(bytes, img)) return img;
+  int jpeg_warnings = 0;
+  if (is_jpeg(bytes) && within && decode_jpeg(bytes, img, &jpeg_warnings)) {
+    if (warning && jpeg_warnings > 0)
+      *warning = "the JPEG is corrupt or cut short (a file still being written?): its missing or damaged part reads as gray";
+    return img;
+  }
   return opencv_imdecode()(bytes, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
 }
 

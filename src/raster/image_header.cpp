@@ -73,7 +73,16 @@ bool tiff(const Bytes& b, uint64_t& w, uint64_t& h) {
     if (at + entry > b.size()) break;
     const uint64_t tag = u16(at), type = u16(at + 2);
     if (tag != 256 && tag != 257) continue;
-    const uint64_t v = type == 3 ? u16(at + value_at) : type == 4 ? u32(at + value_at) : type == 16 ? u64(at + value_at) : 0;
+    // SHORT, LONG (and LONG8 in a BigTIFF, whose entries have room for it), or their signed
+    // kinds, whose negative values are no size: any other type leaves the size unread (0).
+    const size_t v_at = at + value_at;
+    uint64_t v = 0;
+    if (type == 3) v = u16(v_at);
+    else if (type == 4) v = u32(v_at);
+    else if (type == 16 && big) v = u64(v_at);
+    else if (type == 8) v = static_cast<int16_t>(u16(v_at)) > 0 ? u16(v_at) : 0;
+    else if (type == 9) v = static_cast<int32_t>(u32(v_at)) > 0 ? u32(v_at) : 0;
+    else if (type == 17 && big) v = static_cast<int64_t>(u64(v_at)) > 0 ? u64(v_at) : 0;
     (tag == 256 ? w : h) = v;
     (tag == 256 ? has_w : has_h) = true;
   }

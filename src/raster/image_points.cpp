@@ -5,7 +5,9 @@
 #include "memory/huge_pages.h"
 #include "image_decode.h"
 #include "image_header.h"
+#include "raster/image_file.h"
 #include "raster/page_distance.h"
+#include "otvec/memory_limit.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -24,6 +26,9 @@ namespace otvec {
 namespace {
 
 constexpr int kBins = 1024;
+// Peak bytes per pixel of reading an image (decoded pixels and the front end's working maps),
+// bounded from above: measured 9.5 (gray) and 11.5 (colour) on an 8000 x 8000 page.
+constexpr uint64_t kReadBytesPerPixel = 16;
 // Background blobs of at most this many pixels, at least this deep in the ink, are pinholes.
 constexpr int kPinhole = 4;
 constexpr float kPinholeDepth = 2.0f;
@@ -652,14 +657,8 @@ bool looks_like_image(const std::string& path) {
 }
 
 RasterPoints read_image_points(const std::string& path, const RasterOptions& options) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
-  if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read '" + path + "': it is a folder");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot open '" + path + "': not readable");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError("cannot read '" + path + "': read error");
-  return decode_image_points(bytes, path, options);
+  const uint64_t limit = options.max_memory > 0 ? options.max_memory : default_memory_limit();
+  return decode_image_points(detail::read_image_file(path, limit), path, options);
 }
 
 RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
@@ -671,14 +670,27 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
   if (bytes.empty()) bad(name, "the file is empty");
   uint64_t hw = 0, hh = 0;
-  if (image_header_size(bytes, hw, hh) && hw > 0 && hh > opt.max_pixels / hw)
+  if (!image_header_size(bytes, hw, hh))
+    bad(name, "not an image, or one cut short before its size (formats read: PNG, JPEG, TIFF, BMP, WebP, "
+              "PNM/PAM/PFM, Sun raster, Radiance HDR, OpenEXR, JPEG 2000)");
+  if (hw == 0 || hh == 0) bad(name, "its header declares no valid size (" + std::to_string(hw) + " x " + std::to_string(hh) + ")");
+  if (hh > opt.max_pixels / hw)
     bad(name, "the image is " + std::to_string(hw) + " x " + std::to_string(hh) + " pixels, over the limit of " +
                   std::to_string(opt.max_pixels) + " (raise it with --max-pixels)");
+  {
+    const uint64_t limit = opt.max_memory > 0 ? opt.max_memory : default_memory_limit();
+    const uint64_t need = hw * hh * kReadBytesPerPixel;
+    if (need > limit)
+      bad(name, "the image is " + std::to_string(hw) + " x " + std::to_string(hh) + " pixels; reading it needs about " +
+                    std::to_string(need >> 20) + " MB, over the memory limit of " + std::to_string(limit >> 20) +
+                    " MB (raise it with --max-memory)");
+  }
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   use_huge_pages_for_images();
   cv::Mat img;
+  std::string warning;
   try {
-    img = detail::decode_image(bytes);
+    img = detail::decode_image(bytes, &warning);
   } catch (const cv::Exception& e) {
     bad(name, "not a readable image (" + std::string(e.what()).substr(0, 200) + ")");
   } catch (const IoError& e) {
@@ -698,7 +710,9 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   // Crop, then downscale.
   if (opt.crop.width > 0 || opt.crop.height > 0) {
     const cv::Rect r(opt.crop.x, opt.crop.y, opt.crop.width, opt.crop.height);
-    if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 || r.x + r.width > img.cols || r.y + r.height > img.rows)
+    // (in 64 bits: x + width must not wrap past the check)
+    if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 || int64_t{r.x} + r.width > img.cols ||
+        int64_t{r.y} + r.height > img.rows)
       bad(name, "the crop rectangle " + std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.width) +
                     "," + std::to_string(r.height) + " is not inside the " + std::to_string(img.cols) + " x " +
                     std::to_string(img.rows) + " image");
@@ -715,6 +729,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   const double pixel_mass = unit_len * unit_len;  // mass per unit of ink, proportional to area
 
   RasterPoints out;
+  if (!warning.empty()) out.warnings.push_back(name + ": " + warning);
   out.points.width = frame_w;
   out.points.height = frame_h;
   Pixels px{img, opt.polarity == Polarity::LightInk ? 0.0 : 1.0};

@@ -46,6 +46,8 @@ double seconds_since(Clock::time_point t0) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxCoordinate = 1e150;  // squared distances of such coordinates stay finite
+constexpr double kMaxMass = 1e100, kMinMass = 1e-100;  // total and least mass: costs stay in range
+constexpr double kMinExtent = 1e-100;     // below this the squared distances underflow
 // Multiple choice gives way to the exhaustive queue when fewer than this share of its recent
 // rounds (a moving average over about 1 / kRateWindow rounds) found a collapse.
 constexpr double kMinSuccessRate = 0.15;
@@ -148,6 +150,23 @@ Engine::Engine(const std::vector<WeightedPoint>& points, const ReconstructOption
       samples_.push_back({p.x, p.y, p.mass, wm});
     }
     total_mass_ += p.mass;
+  }
+  // Masses and coordinates whose costs would overflow or vanish in doubles are refused, not
+  // turned into an empty result (masses of 1e308 summed to infinity; 1e-320 gave no edge).
+  {
+    double x0 = samples_[0].x, x1 = x0, y0 = samples_[0].y, y1 = y0, lightest = samples_[0].m;
+    for (const Sample& q : samples_) {
+      x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+      lightest = std::min(lightest, q.m);
+    }
+    const double extent = std::max(x1 - x0, y1 - y0);
+    if (!(total_mass_ <= kMaxMass)) throw InvalidInput("reconstruct: the masses add up to over 1e100: scale them down");
+    if (lightest < kMinMass) throw InvalidInput("reconstruct: a mass is below 1e-100: scale the masses up");
+    if (extent > 0 && extent < kMinExtent)
+      throw InvalidInput("reconstruct: the points span less than 1e-100: scale the coordinates up");
+    if (!(total_mass_ * extent * extent <= 1e300))
+      throw InvalidInput("reconstruct: the transport costs would overflow (total mass times the squared extent over 1e300): "
+                         "scale the masses or the coordinates down");
   }
   // Keep the samples in Hilbert order: the points of one edge then sit close in memory, and
   // the walks over an edge's list of points hit the cache.
