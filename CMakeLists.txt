@@ -62,6 +62,7 @@ add_library(otvec
   src/export/line_art_writer.cpp
   src/export/data_writers.cpp
   src/result/tidy_structure.cpp
+  src/pipeline/vectorize.cpp
   src/compare/svg_read.cpp
   src/compare/ink_compare.cpp
   src/compare/drawing_cost.cpp
@@ -85,7 +86,7 @@ target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
-  add_executable(otvec_cli tools/otvec_main.cpp tools/compare_command.cpp)
+  add_executable(otvec_cli tools/otvec_main.cpp tools/cli_options.cpp tools/compare_command.cpp)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")

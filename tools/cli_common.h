@@ -60,22 +60,4 @@ inline void set_polarity_and_threshold(bool invert, bool no_invert, const std::s
   }
 }
 
-// A speckled page: over 8% of the ink in specks. Measured on the samples: speck fractions 0.16
-// and 0.41 on the two speckled scans, at most 0.03 on the others.
-inline bool speckled(double speck_fraction) { return speck_fraction > 0.08; }
-
-// The default tolerance for an image, in pixels: 1 px, and 0.6 px on speckled pages, where a
-// tighter fit keeps specks from being drawn into the lines. On the samples, at 0.6 px the
-// speckled scans' F1 rises from 0.94 and 0.86 to 0.97 and 0.97, while the clean pages keep 1 px,
-// their best.
-inline double image_tolerance(double speck_fraction) { return speckled(speck_fraction) ? 0.6 : 1.0; }
-
-// The default component relevance for an image: groups of edges none of which reaches it are
-// dropped as specks chained by short edges. On speckled pages 200 (most of ho_antenna's specks
-// go); on the others 50, which keeps the short strokes of faint, ragged ink (hatching) whose
-// mass clumps along their edges. Measured on the samples, seeds 1-3: sc_sandcastle's F1 0.9796 /
-// 0.9810 / 0.9753 at 200 and 0.9813 / 0.9808 / 0.9802 at 50; the other clean pages' F1 the same
-// or higher.
-inline double image_component_relevance(double speck_fraction) { return speckled(speck_fraction) ? 200 : 50; }
-
 } // namespace otvec_cli

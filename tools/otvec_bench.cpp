@@ -5,7 +5,7 @@
 //   otvec-bench [--sizes 440,800,...] [--shapes star,skyline,cross,drawing] [--reps 3]
 //               [--target 200] [--sample 15] [--cgal-max-points 20000] [--cgal-max-seconds 120]
 //               [--exhaustive] [--page] [--json FILE]
-#include "cli_common.h"
+#include "otvec/vectorize.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
@@ -219,34 +219,19 @@ struct PageRun {
   size_t kept = 0, points = 0, edges = 0;
 };
 
-// The front end's options for a page, as the command line sets them.
-otvec::RasterOptions page_raster_options() {
-  otvec::RasterOptions ro = raster_defaults();
-  ro.background_radius = 30;
-  ro.merge_cell = 0.25;
-  ro.merge_min_points = 200000;
-  return ro;
-}
-
-// The steps and defaults of `otvec page.png -o page.svg`, from the PNG file to the SVG file.
+// `otvec page.png -o page.svg`: the library's pipeline with its defaults, from the PNG file to
+// the SVG file.
 PageRun run_page(const std::string& png, const std::string& svg) {
   PageRun out;
   const auto t0 = Clock::now();
-  otvec::RasterPoints rp = otvec::read_image_points(png, page_raster_options());
-  otvec::ReconstructOptions o;
-  o.tolerance = otvec_cli::image_tolerance(rp.speck_fraction);
-  o.tangential_tolerance = 3 * o.tolerance;
-  o.component_relevance = otvec_cli::image_component_relevance(rp.speck_fraction);
-  otvec::ReconstructResult res = otvec::reconstruct(rp.points.points, o);
-  otvec::TidyOptions to;
-  to.min_width = 1;
-  otvec::tidy_structure(res.result, to, rp.points.points, [&rp](double x, double y) { return rp.mask.covers(x, y); },
-                        [&rp](double x, double y) { return rp.mask.darkness(x, y); });
-  otvec::write_result(svg, otvec::Format::Svg, {res.result, rp.points, png}, {});
+  const otvec::VectorizeResult v = otvec::vectorize_file(png, {});
+  otvec::ExportOptions xo;
+  xo.auto_width = true;  // the command line's --stroke-width auto
+  otvec::write_result(svg, otvec::Format::Svg, {v.reconstruction.result, v.input, png}, xo);
   out.seconds = seconds_since(t0);
-  out.kept = rp.kept_pixels;
-  out.points = rp.points.points.size();
-  out.edges = res.result.edges.size();
+  out.kept = v.ink_pixels;
+  out.points = v.input.points.size();
+  out.edges = v.reconstruction.result.edges.size();
   out.ok = true;
   return out;
 }
@@ -423,7 +408,7 @@ int main(int argc, char** argv) {
     // The floor as the rows measure it: in this process, on memory new to it, as otvec's runs
     // get theirs (measured after a page run in the same process, on memory whose page faults
     // that run had paid, it took 0.19 s instead of 0.28-0.35 s); the fastest of three.
-    const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, page_raster_options()).points.points;
+    const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, otvec::default_raster_options()).points.points;
     double dt = delaunay_seconds(page_points);
     for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));
     const double total = median(times);

@@ -1,0 +1,167 @@
+// The pipeline and its defaults: input -> points -> reconstruction -> clean-up.
+#include "otvec/vectorize.h"
+
+#include "otvec/errors.h"
+#include "otvec/memory_limit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace otvec {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Peak memory of the engine per input point, measured by otvec-bench (339 MB at 10^6 points),
+// rounded up.
+constexpr double kEngineBytesPerPoint = 400;
+
+// A speckled page: over 8% of the ink in specks (blobs no longer than twice their width).
+constexpr double kSpeckledFraction = 0.08;
+// Images stop by a tolerance of 1 px, and 0.6 px on speckled pages, where a tighter fit keeps
+// specks from being drawn into the lines.
+constexpr double kImageTolerance = 1.0, kSpeckledTolerance = 0.6;
+// Groups of edges none of which reaches this relevance are specks chained by short edges.
+constexpr double kImageComponentRelevance = 50, kSpeckledComponentRelevance = 200;
+// Point sets stop by a tolerance of this share of their diagonal.
+constexpr double kPointSetTolerance = 0.004;
+// Without a tolerance given, the tangential one is this many times the normal one.
+constexpr double kTangentialPerNormal = 3;
+
+void say(const VectorizeOptions& o, const std::string& what) {
+  if (o.stage) o.stage(what);
+}
+
+VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& opt, const std::string& name,
+                    Clock::time_point start) {
+  const auto loaded = Clock::now();
+  out.seconds_load = seconds_between(start, loaded);
+  const std::vector<WeightedPoint>& points = out.input.points;
+  const double limit = opt.max_memory > 0 ? static_cast<double>(opt.max_memory) : static_cast<double>(default_memory_limit());
+  const double need = points.size() * kEngineBytesPerPoint;
+  if (need > limit)
+    throw InvalidInput(name + ": " + std::to_string(points.size()) + " points need about " +
+                       std::to_string(static_cast<long>(need / 1048576)) + " MB, over the limit of " +
+                       std::to_string(static_cast<long>(limit / 1048576)) +
+                       " MB; use --max-points, --scale or a higher --max-memory");
+
+  // The engine's stop rule and measure, with the defaults of a tool that "just works".
+  ReconstructOptions& eo = out.engine;
+  eo = opt.engine;
+  const bool speckled = out.speck_fraction > kSpeckledFraction;
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& p : points) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  const double diag = std::hypot(x1 - x0, y1 - y0);
+  const bool by_tolerance = eo.target_vertices == 0;
+  if (opt.tolerance >= 0) eo.tolerance = opt.tolerance;
+  else if (by_tolerance)
+    eo.tolerance = out.image ? (speckled ? kSpeckledTolerance : kImageTolerance) : std::max(1e-300, kPointSetTolerance * diag);
+  if (opt.tangential_tolerance >= 0) eo.tangential_tolerance = opt.tangential_tolerance;
+  else if (by_tolerance) eo.tangential_tolerance = kTangentialPerNormal * eo.tolerance;
+  if (opt.width == InkWidth::Band) eo.width_model = WidthModel::Prior;
+  if (opt.max_width > 0) {
+    eo.width_model = WidthModel::Free;
+    eo.max_width = opt.max_width;
+  }
+  eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
+                           : out.image ? (speckled ? kSpeckledComponentRelevance : kImageComponentRelevance)
+                                       : 0;
+  say(opt, std::to_string(points.size()) + " points, reconstructing");
+  try {
+    out.reconstruction = opt.reconstruct ? opt.reconstruct(points, eo) : reconstruct(points, eo);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(name + ": " + e.what());
+  }
+  const auto reconstructed = Clock::now();
+  out.seconds_reconstruct = seconds_between(loaded, reconstructed);
+
+  // Structure at the scale of the strokes (images): ends that stop short of a stroke join it,
+  // junctions closer than a stroke width become one, spurs shorter than one go.
+  out.tidied = opt.tidy == TidyMode::On || (opt.tidy == TidyMode::Auto && out.image);
+  if (out.tidied) {
+    TidyOptions to = opt.tidy_options;
+    to.min_width = out.image ? 1.0 : 0.0;
+    std::span<const WeightedPoint> ink;
+    if (out.image) ink = points;
+    std::function<bool(double, double)> on_ink;
+    std::function<double(double, double)> darkness;
+    if (mask.width > 0) {
+      on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
+      darkness = [&mask](double x, double y) { return mask.darkness(x, y); };
+    }
+    out.tidy = tidy_structure(out.reconstruction.result, to, ink, on_ink, darkness);
+    for (auto& level : out.reconstruction.levels) tidy_structure(level, to, ink, on_ink, darkness);
+  }
+  out.seconds_tidy = seconds_between(reconstructed, Clock::now());
+  return out;
+}
+
+VectorizeResult from_raster(RasterPoints rp) {
+  VectorizeResult out;
+  out.input = std::move(rp.points);
+  out.image = true;
+  out.threshold = rp.threshold;
+  out.inverted = rp.inverted;
+  out.ink_pixels = rp.kept_pixels;
+  out.speck_fraction = rp.speck_fraction;
+  out.warnings = std::move(rp.warnings);
+  return out;
+}
+
+RasterOptions raster_for(const VectorizeOptions& opt) {
+  RasterOptions ro = opt.raster;
+  ro.stroke_widths = opt.width != InkWidth::None;
+  ro.contract = opt.width == InkWidth::Contract;
+  if (opt.max_memory > 0) ro.max_memory = opt.max_memory;
+  return ro;
+}
+
+} // namespace
+
+RasterOptions default_raster_options() {
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.background_radius = 30;
+  o.stroke_widths = o.contract = true;
+  // Large pages: contraction piles each stroke's pixels onto its ridge; merging those within a
+  // quarter pixel divides the engine's points by about 3.5 on the benchmark page. Smaller
+  // inputs are left exact.
+  o.merge_cell = 0.25;
+  o.merge_min_points = 200000;
+  return o;
+}
+
+bool looks_like_point_set(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".xy" || ext == ".xym" || ext == ".txt" || ext == ".csv";
+}
+
+VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& opt) {
+  const auto start = Clock::now();
+  if (looks_like_point_set(path)) {
+    VectorizeResult out;
+    out.input = read_point_set_file(path, opt.max_points, opt.engine.seed);
+    return run(std::move(out), {}, opt, path, start);
+  }
+  say(opt, "reading image");
+  RasterPoints rp = read_image_points(path, raster_for(opt));
+  InkMask mask = std::move(rp.mask);
+  return run(from_raster(std::move(rp)), std::move(mask), opt, path, start);
+}
+
+VectorizeResult vectorize_raster(RasterPoints rp, const VectorizeOptions& opt, const std::string& name) {
+  InkMask mask = std::move(rp.mask);
+  return run(from_raster(std::move(rp)), std::move(mask), opt, name, Clock::now());
+}
+
+VectorizeResult vectorize_points(PointSet points, const VectorizeOptions& opt, const std::string& name) {
+  VectorizeResult out;
+  out.input = std::move(points);
+  return run(std::move(out), {}, opt, name, Clock::now());
+}
+
+} // namespace otvec
