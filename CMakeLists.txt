@@ -46,7 +46,12 @@ add_library(otvec
   src/memory/memory_limit.cpp
   src/transport/transport_cost.cpp
   src/transport/triangulation.cpp
-  src/transport/engine.cpp
+  src/transport/engine_setup.cpp
+  src/transport/engine_costs.cpp
+  src/transport/engine_collapse.cpp
+  src/transport/engine_relocation.cpp
+  src/transport/engine_queues.cpp
+  src/transport/engine_run.cpp
   src/transport/nearest_segment.cpp
   src/transport/reconstruct.cpp
   src/baseline/cgal_baseline.cpp

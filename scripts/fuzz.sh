@@ -9,7 +9,7 @@ CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDe
   -DOTVEC_BUILD_TESTS=OFF -DOTVEC_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-fuzz -j2
 status=0
-for target in point_set image engine tidy; do
+for target in point_set image engine tidy svg cli; do
   work="build-fuzz/corpus-$target"
   art="build-fuzz/artifacts-$target/"
   log="build-fuzz/fuzz-$target.log"

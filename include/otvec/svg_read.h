@@ -31,4 +31,8 @@ struct SvgDrawing {
 //! \throw IoError when the file cannot be read; InvalidInput when it is not SVG
 SvgDrawing read_svg_drawing(const std::string& path, double image_width, double image_height);
 
+//! \brief The same from an SVG document's text; `name` is used in messages.
+//! \throw InvalidInput when it is not SVG, or a coordinate is out of range
+SvgDrawing parse_svg_drawing(const std::string& text, const std::string& name, double image_width, double image_height);
+
 } // namespace otvec

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <optional>
 #include <string_view>
@@ -451,8 +453,16 @@ SvgDrawing read_svg_drawing(const std::string& path, double image_width, double 
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError("cannot open '" + path + "': no such file");
   if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read '" + path + "': it is a folder");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open '" + path + "': not readable");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError("cannot read '" + path + "': read error");
+  return parse_svg_drawing(text, path, image_width, image_height);
+}
+
+SvgDrawing parse_svg_drawing(const std::string& text, const std::string& path, double image_width, double image_height) {
   tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
     throw InvalidInput("'" + path + "' is not an SVG file: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : "XML error"));
   const tinyxml2::XMLElement* root = doc.RootElement();
   std::string_view root_name = root ? root->Name() : "";
@@ -460,7 +470,7 @@ SvgDrawing read_svg_drawing(const std::string& path, double image_width, double 
   if (root_name != "svg") throw InvalidInput("'" + path + "' is not an SVG file: its root element is not <svg>");
 
   SvgDrawing out;
-  out.bytes = std::filesystem::file_size(path, ec);
+  out.bytes = text.size();
 
   // The document's user space, fitted to the image as a renderer fits it to a viewport of that
   // size (preserveAspectRatio xMidYMid meet).
