@@ -66,7 +66,19 @@ add_library(otvec
   src/export/safe_file.cpp
   src/export/line_art_writer.cpp
   src/export/data_writers.cpp
-  src/result/tidy_structure.cpp
+  src/tidy/tidy.cpp
+  src/tidy/graph.cpp
+  src/tidy/hooks.cpp
+  src/tidy/snap.cpp
+  src/tidy/bridge.cpp
+  src/tidy/crossings.cpp
+  src/tidy/merge.cpp
+  src/tidy/undouble.cpp
+  src/tidy/spurs.cpp
+  src/tidy/forks.cpp
+  src/tidy/straighten.cpp
+  src/tidy/specks.cpp
+  src/tidy/curves.cpp
   src/pipeline/vectorize.cpp
   src/compare/svg_read.cpp
   src/compare/ink_compare.cpp

@@ -107,8 +107,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (mode & 2)
     for (const otvec::Vec2& v : r.vertices) ink.push_back({v.x, v.y, 1.0, 0});
   const double mass = mass_of(r);
-  if (mode & 4) otvec::tidy_structure(r, o, ink, on_ink);
-  else otvec::tidy_structure(r, o, ink);
+  if (mode & 4) otvec::tidy(r, o, ink, on_ink);
+  else otvec::tidy(r, o, ink);
   if (std::abs(mass_of(r) - mass) > 1e-9 * std::max(1.0, mass)) std::abort();
   if (has_crossing(r)) std::abort();
   return 0;

@@ -72,7 +72,7 @@ TEST(Tidy, EndShortOfAStrokeMakesAT) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;  // keep the end's old vertex, to see it
-  const TidyStats s = tidy_structure(b.r, o);
+  const TidyStats s = tidy(b.r, o);
   EXPECT_EQ(s.snapped, 1u);
   const auto t = with_degree(b.r, 3);
   ASSERT_EQ(t.size(), 1u);
@@ -96,7 +96,7 @@ TEST(Tidy, SplitCrossingBecomesOneXJunction) {
   b.edge(u0, u1, 4);
   b.edge(d0, d1, 4);
   const double mass = mass_of(b.r);
-  tidy_structure(b.r, {});
+  tidy(b.r, {});
   const auto x = with_degree(b.r, 4);
   ASSERT_EQ(x.size(), 1u) << "degree-3 vertices: " << with_degree(b.r, 3).size();
   EXPECT_NEAR(x[0].x, 50, 1.0);
@@ -122,7 +122,7 @@ TEST(Tidy, JunctionsMergedOntoOneNeighbourMakeOneEdge) {
   const double mass = mass_of(b.r), strands = b.r.edges[3].mass + b.r.edges[4].mass;
   TidyOptions o;
   o.straighten = o.undouble = o.spur = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.merged, 1u);
   int to_n = 0;
   double ink = 0;
@@ -158,7 +158,7 @@ TEST(Tidy, ShortAndFaintSpursGoStrongBranchesStay) {
     b.r.edges[e].mass = std::hypot(p.x - q.x, p.y - q.y);
   }
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.pruned, 2u);
   const auto ends = with_degree(b.r, 1);
   ASSERT_EQ(ends.size(), 3u);  // the line's two ends and the real branch
@@ -182,7 +182,7 @@ TEST(Tidy, ChainsOfSpecksGoWhateverTheirLength) {
   b.edge(s0, s1, 3, 0.3);
   b.edge(s1, s2, 3, 0.3);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.pruned, 1u);
   EXPECT_EQ(st.specks, 1u);
   EXPECT_EQ(b.r.edges.size(), 1u);  // a-j-c, straightened into one edge
@@ -199,7 +199,7 @@ TEST(Tidy, GapsFarOrBehindStayOpen) {
   b.edge(side0, side1, 2);
   const int slant0 = b.vertex(30, 2), slant1 = b.vertex(40, 6);  // leaves it at a slant: no end points at it
   b.edge(slant0, slant1, 2);
-  const TidyStats s = tidy_structure(b.r, {});
+  const TidyStats s = tidy(b.r, {});
   EXPECT_EQ(s.snapped, 0u);
   EXPECT_TRUE(with_degree(b.r, 3).empty());
 }
@@ -213,7 +213,7 @@ TEST(Tidy, NeverMakesACrossing) {
   b.edge(w0, w1, 1);
   const int v0 = b.vertex(50, 40), v1 = b.vertex(50, 4);
   b.edge(v0, v1, 4);
-  tidy_structure(b.r, {});
+  tidy(b.r, {});
   EXPECT_FALSE(has_crossing_edges(b.r));
 }
 
@@ -224,7 +224,7 @@ TEST(Tidy, SmallKinksAreStraightenedRealBendsStay) {
   b.edge(k, c, 4);
   b.edge(c, bend, 4);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.straightened, 1u);
   ASSERT_EQ(b.r.edges.size(), 2u);
   EXPECT_EQ(b.r.vertices.size(), 3u);  // the kink's vertex is gone, the bend's stays
@@ -247,7 +247,7 @@ TEST(Tidy, KinksInsideAJunctionsInkAreStraightened) {
     const double mass = mass_of(b.r);
     TidyOptions o;
     o.curve_offset = 0;
-    const TidyStats st = tidy_structure(b.r, o);
+    const TidyStats st = tidy(b.r, o);
     EXPECT_EQ(st.straightened, from < 8 ? 1u : 0u) << from;
     EXPECT_EQ(with_degree(b.r, 4).size(), 1u) << from;
     EXPECT_EQ(with_degree(b.r, 2).size(), from < 8 ? 0u : 1u) << from;
@@ -274,7 +274,7 @@ TEST(Tidy, JogsTiedToAJunctionByJoinsAreStraightenedWhenTheirNeighbourMoves) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.curve_offset = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.straightened, 4u);
   EXPECT_EQ(with_degree(b.r, 4).size(), 1u);
   EXPECT_EQ(with_degree(b.r, 2).size(), 0u);
@@ -292,7 +292,7 @@ TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   b.edge(c, d, 6, 6);
   b.edge(d, e, 6, 6);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.straightened, 1u);
   ASSERT_EQ(b.r.vertices.size(), 4u);
   bool bend = false, kink = false;
@@ -306,7 +306,7 @@ TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
   const int p0 = brush.vertex(0, 0), p1 = brush.vertex(25, 8), p2 = brush.vertex(50, 0);
   brush.edge(p0, p1, 30, 30);
   brush.edge(p1, p2, 30, 30);
-  EXPECT_EQ(tidy_structure(brush.r, {}).straightened, 0u);
+  EXPECT_EQ(tidy(brush.r, {}).straightened, 0u);
 }
 
 TEST(Tidy, SwitchbacksGoSpireTipsStay) {
@@ -323,7 +323,7 @@ TEST(Tidy, SwitchbacksGoSpireTipsStay) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.unfolded, 1u);
   int folds = 0;
   bool spire = false;
@@ -342,7 +342,7 @@ TEST(Tidy, SpecksBecomeIsolatedVertices) {
   const int s0 = b.vertex(50, 30), s1 = b.vertex(51, 31);  // a speck: ink of 1.4 px, stroke 4 wide
   b.edge(s0, s1, 4);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.specks, 1u);
   EXPECT_EQ(b.r.edges.size(), 1u);
   ASSERT_EQ(b.r.isolated.size(), 1u);
@@ -363,7 +363,7 @@ TEST(Tidy, FacingEndsAcrossAGapAreBridged) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.bridged, 1u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 6u);  // the bridged stroke's two ends, the other pair's four
   EXPECT_EQ(with_degree(b.r, 2).size(), 2u);  // (40, 0) and (48, 0.5), joined
@@ -396,14 +396,14 @@ TEST(Tidy, ThinShapesOpenAtATipCloseOverInkOpenStrokesStay) {
   TidyOptions o;
   o.straighten = 0;
   o.curve_offset = 0;
-  EXPECT_EQ(tidy_structure(b.r, o, {}, ink).bridged, 1u);
+  EXPECT_EQ(tidy(b.r, o, {}, ink).bridged, 1u);
   EXPECT_TRUE(with_degree(b.r, 1).empty());  // closed
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
   for (const auto& on_ink : {std::function<bool(double, double)>{}, std::function<bool(double, double)>(paper_at_tip)}) {
     Builder c;
     make(c);
-    EXPECT_EQ(tidy_structure(c.r, o, {}, on_ink).bridged, 0u);
+    EXPECT_EQ(tidy(c.r, o, {}, on_ink).bridged, 0u);
     EXPECT_EQ(with_degree(c.r, 1).size(), 2u);
   }
 }
@@ -438,7 +438,7 @@ TEST(Tidy, LightLinesStopAtADarkerStrokeAndCrossItOnlyWhereTheyGoOn) {
   Builder b;
   make(b);
   const double mass = mass_of(b.r);
-  tidy_structure(b.r, o, {}, ink, darkness);
+  tidy(b.r, o, {}, ink, darkness);
   EXPECT_TRUE(near(with_degree(b.r, 4), 0, 0.25, 1.5));  // the line crossing the shaft: an X
   const auto ends = with_degree(b.r, 1);
   EXPECT_TRUE(near(ends, 17, 0.5, 0.5));   // its right piece (no spur, though faint) ends at the outline's edge
@@ -449,7 +449,7 @@ TEST(Tidy, LightLinesStopAtADarkerStrokeAndCrossItOnlyWhereTheyGoOn) {
   // Not knowing the darkness, the light lines join the strokes they stop at, as any line does.
   Builder c;
   make(c);
-  tidy_structure(c.r, o, {}, ink);
+  tidy(c.r, o, {}, ink);
   const auto ends_c = with_degree(c.r, 1);
   EXPECT_FALSE(near(ends_c, 17, 0.5, 4));
   EXPECT_FALSE(near(ends_c, -4, 20, 2));
@@ -464,7 +464,7 @@ TEST(Tidy, CornerLostInAGapIsRebuilt) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.bridged, 1u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 2u);
   bool corner = false;
@@ -476,7 +476,7 @@ TEST(Tidy, CornerLostInAGapIsRebuilt) {
   const int f0 = far.vertex(0, -50), f1 = far.vertex(0, -16), g0 = far.vertex(16, 0), g1 = far.vertex(60, 0);
   far.edge(f0, f1, 5, 5);
   far.edge(g0, g1, 5, 5);
-  EXPECT_EQ(tidy_structure(far.r, o).bridged, 0u);
+  EXPECT_EQ(tidy(far.r, o).bridged, 0u);
 }
 
 TEST(Tidy, EndsSideBySideBecomeOne) {
@@ -488,7 +488,7 @@ TEST(Tidy, EndsSideBySideBecomeOne) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.bridged, 1u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 2u);
   const auto joined = with_degree(b.r, 2);
@@ -514,7 +514,7 @@ TEST(Tidy, EndDrawnTwiceBecomesOneBranchesApartStay) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.undoubled, 1u);
   bool copied = false, kept_up = false;
   for (const Vec2& p : b.r.vertices) copied |= p.x == 38 && p.y == 3, kept_up |= p.x == 0 && p.y == 70;
@@ -534,7 +534,7 @@ TEST(Tidy, HooksAtEndsGoCornersStay) {
   b.edge(l0, l1, 6, 6);
   b.edge(l1, l2, 6, 6);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.hooks, 1u);
   EXPECT_EQ(b.r.edges.size(), 3u);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
@@ -552,7 +552,7 @@ TEST(Tidy, AHookTowardAnotherEndIsACornerCutByAGap) {
   b.edge(a2, a3, 6, 6);
   b.path({{13, 60}, {13, 2}}, 6, 6);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {});
+  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.hooks, 0u);
   EXPECT_EQ(st.bridged, 1u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 2u);  // the two bottom ends only
@@ -588,7 +588,7 @@ TEST(Tidy, DoubledStrokesBecomeOneLoopsStay) {
   TidyOptions o;
   o.straighten = 0;
   o.merge = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.undoubled, 1u);
   bool light = false, heavy = false, loop = false;
   for (const ResultEdge& e : b.r.edges) {
@@ -640,16 +640,16 @@ TEST(Tidy, ChainAcrossThePageBesideAStrokeGoesInkedLoopsStay) {
   Builder a;
   make(a);
   const double mass = mass_of(a.r);
-  EXPECT_EQ(tidy_structure(a.r, o, {}, specks).undoubled, 1u);
+  EXPECT_EQ(tidy(a.r, o, {}, specks).undoubled, 1u);
   EXPECT_FALSE(chain_left(a.r));
   EXPECT_NEAR(mass_of(a.r), mass, 1e-9 * mass);
   Builder b;
   make(b);
-  EXPECT_EQ(tidy_structure(b.r, o, {}, drawn).undoubled, 0u);
+  EXPECT_EQ(tidy(b.r, o, {}, drawn).undoubled, 0u);
   EXPECT_TRUE(chain_left(b.r));
   Builder c;
   make(c);
-  EXPECT_EQ(tidy_structure(c.r, o).undoubled, 0u);
+  EXPECT_EQ(tidy(c.r, o).undoubled, 0u);
   EXPECT_TRUE(chain_left(c.r));
 }
 
@@ -670,7 +670,7 @@ TEST(Tidy, StrayPathBesideAStrokeGoesParallelStrokesStay) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.snap = o.bridge = o.straighten = 0;  // only the step under test
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.strays, 1u);
   bool stray = false, beside = false, past = false;
   for (const ResultEdge& e : b.r.edges) {
@@ -709,7 +709,7 @@ TEST(Tidy, SmallLoopsGoLoopsWithAHoleStay) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.loops, 1u);
   bool speck = false, ring = false;
   for (const ResultEdge& e : b.r.edges)
@@ -755,7 +755,7 @@ TEST(Tidy, FaintRungsBetweenStrokesGoInkedRungsAndLadderRungsStay) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.rungs, 1u);
   auto has_edge_at = [&](Vec2 p, Vec2 q) {
     for (const ResultEdge& e : b.r.edges) {
@@ -793,7 +793,7 @@ TEST(Tidy, EndsShortOfAStrokeAcrossInkJoinAcrossPaperStay) {
   Builder b;
   make(b);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  const TidyStats st = tidy(b.r, {}, {}, on_ink);
   EXPECT_EQ(st.snapped, 1u);
   const auto t = with_degree(b.r, 3);
   ASSERT_EQ(t.size(), 1u);
@@ -804,7 +804,7 @@ TEST(Tidy, EndsShortOfAStrokeAcrossInkJoinAcrossPaperStay) {
   // Not knowing where the ink lies, neither joins.
   Builder c;
   make(c);
-  EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
+  EXPECT_EQ(tidy(c.r, {}).snapped, 0u);
 }
 
 TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
@@ -820,7 +820,7 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   Builder b;
   make(b);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  const TidyStats st = tidy(b.r, {}, {}, on_ink);
   EXPECT_EQ(st.snapped, 2u);
   EXPECT_EQ(with_degree(b.r, 1).size(), 4u);  // the line's ends and the strokes' far ends
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
@@ -828,12 +828,12 @@ TEST(Tidy, EndsStoppingShortInAJunctionsWideBlobJoin) {
   // Across paper, or given less reach over ink, they stay where they are.
   Builder c;
   make(c);
-  EXPECT_EQ(tidy_structure(c.r, {}).snapped, 0u);
+  EXPECT_EQ(tidy(c.r, {}).snapped, 0u);
   TidyOptions near;
   near.snap_ink_max = 20;
   Builder d;
   make(d);
-  EXPECT_EQ(tidy_structure(d.r, near, {}, on_ink).snapped, 0u);
+  EXPECT_EQ(tidy(d.r, near, {}, on_ink).snapped, 0u);
 }
 
 // The arms of a fork whose strokes (8 wide) meet at (100, 100), each half_angle off the
@@ -870,7 +870,7 @@ TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
   Builder b;
   make(b, s, c);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {}, {}, ink_of(s, c));
+  const TidyStats st = tidy(b.r, {}, {}, ink_of(s, c));
   EXPECT_EQ(st.forks, 1u);
   const auto y = with_degree(b.r, 3);
   ASSERT_EQ(y.size(), 1u);
@@ -881,11 +881,11 @@ TEST(Tidy, AcuteForkClosesWhereItsArmsMeetWideForksStay) {
   // Not knowing the ink, or with the arms 90 degrees apart (a fork that is seen), it stays.
   Builder n;
   make(n, s, c);
-  EXPECT_EQ(tidy_structure(n.r, {}).forks, 0u);
+  EXPECT_EQ(tidy(n.r, {}).forks, 0u);
   const double r = std::sqrt(0.5);
   Builder w;
   make(w, r, r);
-  EXPECT_EQ(tidy_structure(w.r, {}, {}, ink_of(r, r)).forks, 0u);
+  EXPECT_EQ(tidy(w.r, {}, {}, ink_of(r, r)).forks, 0u);
   ASSERT_EQ(with_degree(w.r, 3).size(), 1u);
   EXPECT_NEAR(with_degree(w.r, 3)[0].y, 80, 1e-9);
 }
@@ -907,7 +907,7 @@ TEST(Tidy, AForkClosedNearAnotherJunctionMergesWithIt) {
     return std::abs(x - 100) <= 4 && y >= 100 && y <= 150;
   };
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {}, {}, on_ink);
+  const TidyStats st = tidy(b.r, {}, {}, on_ink);
   EXPECT_EQ(st.forks, 1u);
   EXPECT_TRUE(with_degree(b.r, 3).empty());
   const auto x = with_degree(b.r, 4);
@@ -930,7 +930,7 @@ TEST(Tidy, AnEndInsideAStrokesInkTouchesItAtAnyAngle) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.snapped, 2u);
   expect_one_of_degree(b.r, 3, 70.3, 52.3, 1e-9);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
@@ -954,7 +954,7 @@ TEST(Tidy, HatchLinesCrossingAPoleSideBySideStayCrossings) {
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.merged, 0u);
   EXPECT_EQ(with_degree(b.r, 4).size(), 3u);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
@@ -988,14 +988,14 @@ TEST(Tidy, LightLinesCrossingAPoleAtASlantMakeAnX) {
   make(b, 2, 0.8);
   const double mass = mass_of(b.r);
   const auto light = darkness_of(0.5);
-  tidy_structure(b.r, o, {}, {}, light);
+  tidy(b.r, o, {}, {}, light);
   expect_one_of_degree(b.r, 4, 0, 6.5 * s / c, 0.5);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
   Builder d;
   make(d, 6, 6);
   const auto dark = darkness_of(1.0);
-  tidy_structure(d.r, o, {}, {}, dark);
+  tidy(d.r, o, {}, {}, dark);
   EXPECT_TRUE(with_degree(d.r, 4).empty());
   EXPECT_EQ(with_degree(d.r, 1).size(), 6u);  // the pole's two ends and the pieces' four
 }
@@ -1022,7 +1022,7 @@ TEST(Tidy, NearerJoinsComeFirst) {
   TidyOptions o;
   o.bridge = o.cross = o.merge = o.undouble = o.spur = o.speck = o.straighten = o.fold = 0;  // the joins alone
   const auto all_ink = [](double, double) { return true; };
-  tidy_structure(b.r, o, {}, all_ink);
+  tidy(b.r, o, {}, all_ink);
   for (const Vec2& p : with_degree(b.r, 1))
     EXPECT_GT(std::hypot(p.x - 4, p.y - 10), 15) << "an end left in the blob at " << p.x << " " << p.y;
   EXPECT_FALSE(has_crossing_edges(b.r));
@@ -1038,7 +1038,7 @@ TEST(Tidy, EndTouchingAStrokeJoinsItWhateverItsDirection) {
   b.edge(e0, e1, 8, 8);
   TidyOptions o;
   o.straighten = 0;
-  const TidyStats st = tidy_structure(b.r, o);
+  const TidyStats st = tidy(b.r, o);
   EXPECT_EQ(st.snapped, 1u);
   EXPECT_EQ(with_degree(b.r, 3).size(), 1u);
   EXPECT_FALSE(has_crossing_edges(b.r));
@@ -1063,7 +1063,7 @@ TEST(Tidy, PathsKissingOverInkBecomeOneXJunctionAcrossPaperStay) {
   Builder b;
   make(b);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, {}, {}, on_x);
+  const TidyStats st = tidy(b.r, {}, {}, on_x);
   EXPECT_EQ(st.crossed, 1u);
   const auto x = with_degree(b.r, 4);
   ASSERT_EQ(x.size(), 1u);
@@ -1077,11 +1077,11 @@ TEST(Tidy, PathsKissingOverInkBecomeOneXJunctionAcrossPaperStay) {
   Builder c;
   make(c);
   auto off_middle = [&](double x, double y) { return on_x(x, y) && std::abs(x - 50) > 1; };
-  EXPECT_EQ(tidy_structure(c.r, {}, {}, off_middle).crossed, 0u);
+  EXPECT_EQ(tidy(c.r, {}, {}, off_middle).crossed, 0u);
   EXPECT_EQ(with_degree(c.r, 4).size(), 0u);
   Builder d;
   make(d);
-  EXPECT_EQ(tidy_structure(d.r, {}).crossed, 0u);
+  EXPECT_EQ(tidy(d.r, {}).crossed, 0u);
 }
 
 TEST(Tidy, SpursDoNotReachAcrossPaper) {
@@ -1103,7 +1103,7 @@ TEST(Tidy, SpursDoNotReachAcrossPaper) {
     const double mass = mass_of(b.r);
     TidyOptions o;
     o.spur = 0.5;  // the branch is longer than a spur by length alone
-    const TidyStats st = tidy_structure(b.r, o, {}, on_lines);
+    const TidyStats st = tidy(b.r, o, {}, on_lines);
     EXPECT_EQ(st.snapped, density < 6 ? 0u : 1u) << density;
     EXPECT_EQ(st.pruned, density < 6 ? 1u : 0u) << density;
     EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
@@ -1138,7 +1138,7 @@ TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
     // joins of kissing paths and fork closings all apply).
     for (const bool ink : {false, true}) {
       Reconstruction r = res.result;
-      const TidyStats st = ink ? tidy_structure(r, to, {}, [](double, double) { return true; }) : tidy_structure(r, to);
+      const TidyStats st = ink ? tidy(r, to, {}, [](double, double) { return true; }) : tidy(r, to);
       EXPECT_FALSE(has_crossing_edges(r)) << "seed " << seed << " ink " << ink;
       EXPECT_NEAR(mass_of(r), mass, 1e-9 * mass) << "seed " << seed << " ink " << ink;
       forks += st.forks;
@@ -1167,7 +1167,7 @@ std::vector<WeightedPoint> ink_along(const std::vector<Vec2>& line, double step)
 size_t follow_curves(Reconstruction& r, const std::vector<WeightedPoint>& ink) {
   TidyOptions o;
   o.snap = o.merge = o.spur = o.speck = o.straighten = o.undouble = 0;  // only the split at curves
-  return tidy_structure(r, o, ink).curved;
+  return tidy(r, o, ink).curved;
 }
 
 // A polygon of `sides` edges, its vertices 40 degrees apart on the circle of radius `radius`
@@ -1254,7 +1254,7 @@ TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
   Builder b;
   make(b);
   const double mass = mass_of(b.r);
-  const TidyStats st = tidy_structure(b.r, o, ink_along(rounded, 0.25));
+  const TidyStats st = tidy(b.r, o, ink_along(rounded, 0.25));
   EXPECT_EQ(st.rounded, 1u);
   std::vector<Vec2> inner;
   for (const ResultEdge& e : b.r.edges)
@@ -1273,7 +1273,7 @@ TEST(FollowCurves, RoundedBendsBecomeTwoTurnsSharpCornersStay) {
 
   Builder c;
   make(c);
-  EXPECT_EQ(tidy_structure(c.r, o, ink_along({start, corner, end}, 0.25)).rounded, 0u);
+  EXPECT_EQ(tidy(c.r, o, ink_along({start, corner, end}, 0.25)).rounded, 0u);
   EXPECT_EQ(c.r.edges.size(), 2u);
 }
 
@@ -1296,7 +1296,7 @@ TEST(FollowCurves, AVertexJustOutsideABendMovesOntoItsInk) {
     b.edge(s0, v, 3);
     b.edge(v, e0, 3);
     const double mass = mass_of(b.r);
-    st = tidy_structure(b.r, o, ink);  // (the curve step then splits the long edges at the ink)
+    st = tidy(b.r, o, ink);  // (the curve step then splits the long edges at the ink)
     EXPECT_EQ(st.rounded, 0u);
     EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
     EXPECT_FALSE(has_crossing_edges(b.r));

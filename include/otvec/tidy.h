@@ -49,7 +49,7 @@ struct TidyOptions {
   double bend_min_turn = 30;
 };
 
-//! What tidy_structure() changed.
+//! What tidy() changed.
 struct TidyStats {
   size_t snapped = 0;  //!< dangling ends joined to an edge
   size_t light = 0;    //!< ends of light lines (hatching) left at the darker stroke they stop at
@@ -78,7 +78,7 @@ struct TidyStats {
 //! \param on_ink where the ink lies: true at a point over ink (empty: not known)
 //! \param darkness the ink's darkness at a point, in [0, 1] (empty: not known); a line lighter than
 //!        the stroke it stops at (hatching) then joins it only where another goes on across it
-TidyStats tidy_structure(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {},
+TidyStats tidy(Reconstruction& r, const TidyOptions& options, std::span<const WeightedPoint> ink = {},
                          const std::function<bool(double, double)>& on_ink = {},
                          const std::function<double(double, double)>& darkness = {});
 

@@ -92,8 +92,8 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
       on_ink = [&mask](double x, double y) { return mask.covers(x, y); };
       darkness = [&mask](double x, double y) { return mask.darkness(x, y); };
     }
-    out.tidy = tidy_structure(out.reconstruction.result, to, ink, on_ink, darkness);
-    for (auto& level : out.reconstruction.levels) tidy_structure(level, to, ink, on_ink, darkness);
+    out.tidy = tidy(out.reconstruction.result, to, ink, on_ink, darkness);
+    for (auto& level : out.reconstruction.levels) tidy(level, to, ink, on_ink, darkness);
   }
   out.seconds_tidy = seconds_between(reconstructed, Clock::now());
   return out;
