@@ -253,3 +253,20 @@ TEST(DrawingCost, NothingToGoToIsInfinite) {
 }
 
 } // namespace
+
+// An arc whose end is out of a double's range (a fuzzer's find: its step count was NaN cast to
+// int) is refused with a message, not undefined behaviour.
+TEST(CompareSvg, ArcsOutOfRangeAreRefused) {
+  const std::string svg =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"64\" height=\"48\">"
+      "<path d=\"M 1 1 L 10 9 A 3 4 30 1 0 2e400 55\"/></svg>";
+  EXPECT_THROW(otvec::parse_svg_drawing(svg, "arc.svg", 64, 48), otvec::InvalidInput);
+  const std::string huge =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"64\" height=\"48\">"
+      "<path d=\"M 1 1 A 1e300 1e300 0 1 0 1e300 5\"/></svg>";
+  try {
+    for (const auto& l : otvec::parse_svg_drawing(huge, "huge.svg", 64, 48).polylines)
+      for (const auto& p : l.points) EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+  } catch (const otvec::InvalidInput&) {
+  }
+}

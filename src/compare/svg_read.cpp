@@ -354,6 +354,10 @@ private:
     double dt = angle((x1 - cxp) / rx, (y1 - cyp) / ry, (-x1 - cxp) / rx, (-y1 - cyp) / ry);
     if (!sweep && dt > 0) dt -= 2 * std::numbers::pi;
     if (sweep && dt < 0) dt += 2 * std::numbers::pi;
+    if (!std::isfinite(dt) || !std::isfinite(t1) || !std::isfinite(cx) || !std::isfinite(cy)) {
+      line_to(p);  // radii or ends out of a double's range: the chord (checked finite later)
+      return;
+    }
     const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(dt) / (2 * std::numbers::pi) * kEllipseSteps)));
     for (int i = 1; i <= steps; ++i) {
       const double t = t1 + dt * i / steps;
