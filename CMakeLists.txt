@@ -28,7 +28,6 @@ endif()
 include(GNUInstallDirs)
 find_package(CGAL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-ps cairo-png)
@@ -54,7 +53,6 @@ add_library(otvec
   src/transport/engine_run.cpp
   src/transport/nearest_segment.cpp
   src/transport/reconstruct.cpp
-  src/baseline/cgal_baseline.cpp
   src/raster/image_points.cpp
   src/raster/image_decode.cpp
   src/raster/image_allocator.cpp
@@ -80,9 +78,6 @@ add_library(otvec
   src/tidy/specks.cpp
   src/tidy/curves.cpp
   src/pipeline/vectorize.cpp
-  src/compare/svg_read.cpp
-  src/compare/ink_compare.cpp
-  src/compare/drawing_cost.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 # Its vector versions must round as the plain one does (the same results on every processor).
@@ -94,12 +89,29 @@ target_include_directories(otvec PUBLIC
 target_include_directories(otvec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(otvec PRIVATE ${OTVEC_WARNINGS})
 # Not OpenCV's imgcodecs: loaded at run time for formats other than PNG and JPEG (image_decode.cpp).
-target_link_libraries(otvec PRIVATE CGAL::CGAL Eigen3::Eigen opencv_core opencv_imgproc PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS}
-                      PkgConfig::CAIRO PkgConfig::RSVG tinyxml2::tinyxml2 nlohmann_json::nlohmann_json TBB::tbb)
+# (nlohmann-json is header-only: a consumer of the installed package does not need it)
+target_link_libraries(otvec PRIVATE CGAL::CGAL opencv_core opencv_imgproc PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS}
+                      PkgConfig::CAIRO $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> TBB::tbb)
 set_source_files_properties(src/raster/image_decode.cpp PROPERTIES
   COMPILE_DEFINITIONS "OTVEC_IMGCODECS_LIBRARY=\"$<TARGET_FILE:opencv_imgcodecs>\"")
 target_compile_definitions(otvec PRIVATE CGAL_LINKED_WITH_TBB)
 target_include_directories(otvec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# The evaluation code, apart from the product: otvec compare (SVG reading, rendering with
+# librsvg, scoring) and CGAL's package as a baseline. Not installed.
+add_library(otvec_eval STATIC
+  src/baseline/cgal_baseline.cpp
+  src/compare/svg_read.cpp
+  src/compare/ink_compare.cpp
+  src/compare/drawing_cost.cpp
+)
+add_library(otvec::eval ALIAS otvec_eval)
+target_include_directories(otvec_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(otvec_eval PRIVATE ${OTVEC_WARNINGS})
+target_link_libraries(otvec_eval PUBLIC otvec::otvec PRIVATE CGAL::CGAL opencv_core opencv_imgproc PkgConfig::CAIRO
+                      PkgConfig::RSVG tinyxml2::tinyxml2 TBB::tbb)
+target_compile_definitions(otvec_eval PRIVATE CGAL_LINKED_WITH_TBB)
+target_include_directories(otvec_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
@@ -107,7 +119,7 @@ if(OTVEC_BUILD_TOOLS)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(otvec_cli PRIVATE otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+  target_link_libraries(otvec_cli PRIVATE otvec::otvec otvec::eval CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core opencv_imgproc
                         PkgConfig::CAIRO)
   target_include_directories(otvec_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -116,7 +128,7 @@ if(OTVEC_BUILD_TOOLS AND OTVEC_BUILD_BENCH)
   add_executable(otvec_bench tools/otvec_bench.cpp)
   set_target_properties(otvec_bench PROPERTIES OUTPUT_NAME otvec-bench)
   target_compile_options(otvec_bench PRIVATE ${OTVEC_WARNINGS})
-  target_link_libraries(otvec_bench PRIVATE otvec::otvec CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_link_libraries(otvec_bench PRIVATE otvec::otvec otvec::eval CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
   target_include_directories(otvec_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
 
@@ -134,7 +146,9 @@ include(CMakePackageConfigHelpers)
 install(TARGETS otvec EXPORT otvecTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/otvec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/otvec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN cgal_baseline.h EXCLUDE PATTERN svg_read.h EXCLUDE PATTERN ink_compare.h EXCLUDE
+        PATTERN drawing_cost.h EXCLUDE)  # the evaluation code's: not installed
 install(EXPORT otvecTargets NAMESPACE otvec:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/otvec)
 configure_package_config_file(cmake/otvecConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/otvecConfig.cmake

@@ -5,6 +5,7 @@ foreach(target point_set image engine tidy svg cli)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_link_libraries(fuzz_svg PRIVATE otvec::eval)
 # The command line's parsing, with CLI11 (header-only).
 find_package(CLI11 REQUIRED)
 target_sources(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli_options.cpp)

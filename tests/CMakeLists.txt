@@ -17,7 +17,7 @@ otvec_test(point_set_test)
 otvec_test(transport_cost_test)
 target_include_directories(transport_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's nearest-segment search
 otvec_test(reconstruct_test)
-otvec_test(cgal_agreement_test CGAL::CGAL)
+otvec_test(cgal_agreement_test otvec::eval CGAL::CGAL)
 otvec_test(raster_test)
 target_include_directories(raster_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's own distance transform
 otvec_test(image_decode_test PNG::PNG JPEG::JPEG)
@@ -26,7 +26,7 @@ otvec_test(width_test)
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 
-otvec_test(compare_test)
+otvec_test(compare_test otvec::eval)
 otvec_test(tidy_test)
 
 otvec_test(cli_test nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 //! \file point_set.h
 //! Mass-weighted 2D point sets and their plain-text form.
 
+#include "otvec/geometry.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
@@ -9,14 +11,6 @@
 #include <vector>
 
 namespace otvec {
-
-//! A point of the plane carrying a positive mass.
-struct WeightedPoint {
-  double x = 0;     //!< abscissa, input units
-  double y = 0;     //!< ordinate, input units (for images: pixels, y pointing down)
-  double mass = 1;  //!< mass, > 0
-  double width = 0; //!< local stroke width of the ink here (0: unknown); edges take it as their width
-};
 
 //! A weighted point set with the frame it came from.
 struct PointSet {

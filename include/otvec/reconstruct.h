@@ -4,6 +4,7 @@
 //! (de Goes, Cohen-Steiner, Alliez, Desbrun; thesis chapters 2-3).
 
 #include "otvec/point_set.h"
+#include "otvec/reconstruction.h"
 #include "otvec/transport_cost.h"
 
 #include <cstddef>
@@ -62,45 +63,6 @@ struct ReconstructOptions {
   bool validate = false;           //!< check the triangulation after every collapse (slow; for tests)
   //! Called now and then with (collapses done, collapses expected); may be empty.
   std::function<void(size_t, size_t)> progress;
-};
-
-//! A solid edge of the reconstruction.
-struct ResultEdge {
-  int a = 0;              //!< index of the first vertex
-  int b = 0;              //!< index of the second vertex
-  double mass = 0;        //!< M_e
-  double normal = 0;      //!< N^2, squared normal cost
-  double tangential = 0;  //!< T^2, squared tangential cost
-  double relevance = 0;   //!< r_e of Sec. 3.5
-  double width = 0;       //!< w_e, the edge's band width, else the stroke width of its points (0: unknown)
-};
-
-//! A vertex that carries mass and no kept edge.
-struct IsolatedVertex {
-  Vec2 position;   //!< where it is
-  double mass = 0; //!< its mass M_v
-};
-
-//! A segment, for drawing the triangulation.
-struct Segment {
-  Vec2 a;  //!< one end
-  Vec2 b;  //!< other end
-};
-
-//! One reconstruction: plain data that exporters can use without the engine.
-struct Reconstruction {
-  std::vector<Vec2> vertices;          //!< vertex positions (pins excluded)
-  std::vector<double> vertex_mass;     //!< M_v per vertex (points sent to that vertex)
-  std::vector<ResultEdge> edges;       //!< kept solid edges
-  std::vector<ResultEdge> filtered_edges; //!< solid edges dropped by the relevance threshold
-  std::vector<IsolatedVertex> isolated;//!< vertices with mass and no kept edge
-  std::vector<Segment> ghost_edges;    //!< triangulation edges carrying no mass (when asked)
-  double cost = 0;             //!< W2 of the plan, Eq. 2.6
-  double normal_cost = 0;      //!< sqrt of the normal parts (edges' N^2 and vertices' Eq. 2.3)
-  double tangential_cost = 0;  //!< sqrt of the edges' T^2
-  double total_mass = 0;       //!< mass of the input
-  size_t target = 0;           //!< the vertex count this result was asked for (0: tolerance)
-  bool complete = true;        //!< false when the run stopped before the vertex count
 };
 
 //! Counters and timings of a run.

@@ -5,18 +5,13 @@
 //! All costs here are squared (N^2, T^2, W2(v)^2): they add up over simplices, and Eq. 2.6 takes
 //! the square root of their sum. None of these functions allocates.
 
+#include "otvec/geometry.h"
 #include "otvec/point_set.h"
 
 #include <cstddef>
 #include <span>
 
 namespace otvec {
-
-//! A point of the plane.
-struct Vec2 {
-  double x = 0;
-  double y = 0;
-};
 
 //! A point seen from an edge (a, b): its projection clamped to the segment, and its mass.
 struct EdgeSample {

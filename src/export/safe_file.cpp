@@ -90,7 +90,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) fail(path, "no folder '" + dir.string() + "'");
   // mkstemps opens O_CREAT | O_EXCL: a link planted at the name makes it pick another name.
-  std::string temp = (dir / ("." + target.filename().string() + ".otvec-XXXXXX.tmp")).string();
+  std::string name = ".";  // (a GCC 12 -Wrestrict false positive on "." + string)
+  name += target.filename().string();
+  name += ".otvec-XXXXXX.tmp";
+  std::string temp = (dir / name).string();
   const int fd = ::mkstemps(temp.data(), 4);
   if (fd < 0) fail(path, std::strerror(errno));
   const int slot = claim(temp);
