@@ -54,6 +54,7 @@ add_library(otvec
   src/transport/nearest_segment.cpp
   src/transport/reconstruct.cpp
   src/raster/image_points.cpp
+  src/raster/stroke_width.cpp
   src/raster/image_decode.cpp
   src/raster/image_allocator.cpp
   src/raster/image_header.cpp
