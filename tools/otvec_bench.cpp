@@ -406,8 +406,8 @@ int main(int argc, char** argv) {
       times.push_back(last.seconds);
     }
     // The floor as the rows measure it: in this process, on memory new to it, as otvec's runs
-    // get theirs (measured after a page run in the same process, on memory whose page faults
-    // that run had paid, it took 0.19 s instead of 0.28-0.35 s); the fastest of three.
+    // get theirs (after a page run here it would find that run's page faults paid); the
+    // fastest of three.
     const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, otvec::default_raster_options()).points.points;
     double dt = delaunay_seconds(page_points);
     for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));

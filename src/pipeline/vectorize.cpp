@@ -15,8 +15,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-// Peak memory of the engine per input point, measured by otvec-bench (339 MB at 10^6 points),
-// rounded up.
+// Peak memory of the engine per input point (otvec-bench reports it), rounded up.
 constexpr double kEngineBytesPerPoint = 400;
 
 // A speckled page: over 8% of the ink in specks (blobs no longer than twice their width).
@@ -127,8 +126,7 @@ RasterOptions default_raster_options() {
   o.background_radius = 30;
   o.stroke_widths = o.contract = true;
   // Large pages: contraction piles each stroke's pixels onto its ridge; merging those within a
-  // quarter pixel divides the engine's points by about 3.5 on the benchmark page. Smaller
-  // inputs are left exact.
+  // quarter pixel divides the engine's points by a few times. Smaller inputs are left exact.
   o.merge_cell = 0.25;
   o.merge_min_points = 200000;
   return o;

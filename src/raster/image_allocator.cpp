@@ -1,7 +1,6 @@
 // OpenCV buffers of a large image on transparent huge pages. A 12-megapixel page's front end
 // touches about half a gigabyte of float and label maps once each; in 4 KB pages that is some
-// 120,000 page faults (measured: a third of the load step on this machine's virtualized kernel),
-// in 2 MB pages a few hundred. Small buffers stay with OpenCV's own allocator.
+// 120,000 page faults, costly on a virtualized kernel; in 2 MB pages a few hundred. Small buffers stay with OpenCV's own allocator.
 #include "image_allocator.h"
 #include "memory/huge_pages.h"
 

@@ -2,8 +2,7 @@
 // loaded at first use.
 //
 // Why not link imgcodecs: Debian's build of it pulls in some 105 shared libraries (GDAL, GDCM,
-// poppler, HDF5, ...), whose loading and relocation took 0.12 of the 0.16 s that `otvec
-// --version` took. PNG, the usual format of line art, and JPEG, that of scans and photos, are
+// poppler, HDF5, ...), whose loading and relocation would be most of a small run's time. PNG, the usual format of line art, and JPEG, that of scans and photos, are
 // read here with the libpng and libjpeg OpenCV itself reads them with, through the same calls
 // as OpenCV 4.6's decoders (and its reading of IMREAD_UNCHANGED | IMREAD_ANYDEPTH), so that the
 // pixels are the same; the tests compare the two on every PNG colour type and bit depth, and on

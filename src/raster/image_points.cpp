@@ -36,7 +36,7 @@ using detail::speck_fraction;
 
 constexpr int kBins = 1024;
 // Peak bytes per pixel of reading an image (decoded pixels and the front end's working maps),
-// bounded from above: measured 9.5 (gray) and 11.5 (colour) on an 8000 x 8000 page.
+// bounded from above (otvec-bench's page and an 8000 x 8000 page stay under it).
 constexpr uint64_t kReadBytesPerPixel = 16;
 [[noreturn]] void bad(const std::string& name, const std::string& what) {
   throw InvalidInput("cannot read '" + name + "': " + what);

@@ -190,8 +190,7 @@ void Engine::simulate_candidates() {
   const bool by_target = !by_tolerance_;
   // Multiple-choice rounds by tolerance stay on one thread: most of their simulations stop at the
   // first edge that breaks the tolerance, the wake-ups cost more than that work, and one thread
-  // keeps the winner's simulation for apply_collapse (the benchmark's page: that phase 2.9 s ->
-  // 2.2 s, the median of four interleaved runs, same SVG).
+  // keeps the winner's simulation for apply_collapse.
   const bool parallel = parallel_.threads() > 1 && distinct_ >= kParallelMinPoints &&
                         star_points >= kParallelStarPoints && (exhaustive_ || by_target);
   // What a pass over candidates does: simulations in full, bounded ones, or their completions.
@@ -223,9 +222,9 @@ void Engine::simulate_candidates() {
     }
   };
   winner_ready_ = false;
-  // Bounds first only to a vertex target, without tolerances: with them (measured on the
-  // samples' pages) the candidates of lowest bound often break the tolerance once planned, and
-  // the bounds cost more than the planning they save.
+  // Bounds first only to a vertex target, without tolerances: with them the candidates of
+  // lowest bound often break the tolerance once planned, and the bounds cost more than the
+  // planning they save.
   if (!opt_.prune_by_bounds || opt_.width_model != WidthModel::None || n < 3 || !by_target) {
     each(todo_, Pass::Full);
   } else {

@@ -55,8 +55,8 @@ constexpr double kRateWindow = 0.02;
 constexpr size_t kExhaustivePerTarget = 5;
 // The grid T0 takes one point per cell of twice its side where the cell's points lie along a
 // line crossing it: spread across under this share of its side, along it as wide as a segment
-// this share of the wide cell's side long (on the benchmark's page: T0 56,000 -> 34,600
-// vertices, the page a quarter faster, and nearer the drawn lines).
+// this share of the wide cell's side long (a straight run's second vertex per cell would only
+// be collapsed).
 constexpr double kStraightSpread = 0.075;
 constexpr double kStraightCover = 0.8;
 // A connected group of edges with at least this share of all edges' mass is never a speck.

@@ -96,8 +96,7 @@ void Engine::commit_relocation(Workspace& w) {
 // at once on all threads against the triangulation as it stands, then taken in order: one whose
 // neighbourhood a move of its block changed (or after a compaction of the pool) is evaluated
 // again, so the moves are those of one vertex at a time. (Not for a ring: its vertices are each
-// other's neighbours, so a move voids the next one's evaluation; on the benchmark's page the
-// rings took 0.24 s that way, 0.21 s one at a time.) Returns how many moved.
+// other's neighbours, so a move voids the next one's evaluation.) Returns how many moved.
 size_t Engine::relocate_in_order(const std::vector<int>& order, bool skip_unchanged, bool touch_queue, bool in_blocks) {
   const size_t T = static_cast<size_t>(parallel_.threads());
   const size_t block = T > 1 && in_blocks ? kRelocationBlock : 1;

@@ -155,8 +155,7 @@ size_t Engine::initial_point_count() const {
 
 // The grid cell of T0 when stopping by tolerance: the one asked for, or on a large input four
 // times the tolerance (a vertex every few tolerances along a line is as good a start as every
-// point: the collapses remove the others and relocation places corners; on the 4000 x 3000
-// benchmark page, 1.05 M points, it leaves the cost unchanged and takes a third of the time).
+// point: the collapses remove the others and relocation places corners).
 double Engine::initial_cell() const {
   if (opt_.init_cell != 0) return opt_.init_cell;
   if (opt_.target_vertices > 0 || !(opt_.tolerance > 0) || samples_.size() <= opt_.init_cell_min_points) return 0;
