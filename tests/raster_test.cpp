@@ -311,6 +311,30 @@ TEST(Raster, CropOfMostlyInkKeepsThePagesPolarity) {
   for (const WeightedPoint& p : l.points.points) EXPECT_LT(p.x, 10);
 }
 
+// Which tone is ink comes from structure, not from the page's brightness: dark lines on a page
+// that a shadow darkens below mid-gray over most of its area are dark ink (read by area they
+// were light ink, and the shadow's edge was traced); light lines on a dark page are light ink.
+TEST(Raster, ShadowedPageKeepsItsDarkInk) {
+  TempDir dir;
+  cv::Mat img(240, 320, CV_8UC1, cv::Scalar(175));  // lit paper
+  cv::rectangle(img, {0, 0}, {229, 239}, cv::Scalar(100), cv::FILLED);  // a shadow over 72% of it
+  cv::GaussianBlur(img, img, {0, 0}, 6);
+  for (int y = 30; y < 240; y += 50) cv::line(img, {10, y}, {310, y}, cv::Scalar(25), 3);
+  const std::string path = write_image(dir, "shadow.png", img);
+  RasterOptions o;
+  o.threshold_kind = ThresholdKind::Otsu;
+  o.background_radius = 30;
+  const RasterPoints rp = read_image_points(path, o);
+  EXPECT_FALSE(rp.inverted);
+  ASSERT_FALSE(rp.points.points.empty());
+  size_t on_lines = 0;
+  for (const WeightedPoint& p : rp.points.points) on_lines += std::fmod(p.y - 30 + 25, 50.0) > 25 - 4 && std::fmod(p.y - 30 + 25, 50.0) < 25 + 4;
+  EXPECT_GT(on_lines, 0.95 * rp.points.points.size());
+  cv::Mat inverse = 255 - img;
+  const RasterPoints ri = read_image_points(write_image(dir, "inverse.png", inverse), o);
+  EXPECT_TRUE(ri.inverted);
+}
+
 // Stroke widths from the distance transform, and contraction onto the centreline.
 TEST(Raster, SpeckFractionCountsBlobsNotStrokes) {
   TempDir dir;

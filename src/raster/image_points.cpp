@@ -35,6 +35,12 @@ using detail::merge_close_points;
 using detail::speck_fraction;
 
 constexpr int kBins = 1024;
+// Which tone is ink: pixels this many median absolute deviations of the page's tone from it,
+// and at least this far in luminance, count as ink on their side.
+constexpr double kInkDeviations = 5, kMinInkContrast = 0.05;
+// ... the page's tone taken by a median filter over this radius (px), on a copy this many times smaller.
+constexpr double kPolarityRadius = 30;
+constexpr int kPolarityScale = 5;
 // Peak bytes per pixel of reading an image (decoded pixels and the front end's working maps),
 // bounded from above (otvec-bench's page and an 8000 x 8000 page stay under it).
 constexpr uint64_t kReadBytesPerPixel = 16;
@@ -153,18 +159,70 @@ cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
   return full;
 }
 
-// Ink is the minority: a light page (median luminance above 1/2) has dark ink.
+// Which tone is ink, from structure: the page is what a large median filter sees (its tone
+// may change across the page, as under a shadow), and ink is what lies far from it on one side.
+// The side with more pixels beyond kInkDeviations median absolute deviations of the residual
+// (and at least kMinInkContrast) is ink. A tie (no such pixels) falls back to the minority
+// tone: a light page (median luminance above 1/2) has dark ink.
 bool is_dark_ink(const Pixels& px) {
-  std::array<double, kBins> hist{};
-  px.add_to(hist);
-  const double total = static_cast<double>(px.img.rows) * px.img.cols;
-  double acc = 0;
-  int median = kBins - 1;
-  for (int i = 0; i < kBins; ++i) {
-    acc += hist[i];
-    if (acc >= 0.5 * total) { median = i; break; }
+  const int rows = px.img.rows, cols = px.img.cols;
+  if (rows == 0 || cols == 0) return true;
+  const int f = kPolarityScale;
+  const int sr = (rows + f - 1) / f, sc = (cols + f - 1) / f;
+  std::vector<double> sum(static_cast<size_t>(sr) * sc, 0.0), count(sum.size(), 0.0);
+  std::array<double, kBins> lum_hist{};
+  for (int r = 0; r < rows; ++r) {
+    double* srow = sum.data() + static_cast<size_t>(r / f) * sc;
+    double* crow = count.data() + static_cast<size_t>(r / f) * sc;
+    px.for_each_row(r, [&](int x, double lum, double) {
+      srow[x / f] += lum;
+      crow[x / f] += 1;
+      lum_hist[bin_of(lum)] += 1;
+    });
   }
-  return total <= 0 || (median + 0.5) / kBins >= 0.5;
+  cv::Mat small(sr, sc, CV_8U), page;
+  for (int y = 0; y < sr; ++y)
+    for (int x = 0; x < sc; ++x) {
+      const size_t i = static_cast<size_t>(y) * sc + x;
+      small.at<uint8_t>(y, x) = static_cast<uint8_t>(std::lround(255 * sum[i] / std::max(1.0, count[i])));
+    }
+  cv::medianBlur(small, page, std::max(3, 2 * static_cast<int>(std::ceil(kPolarityRadius / f)) + 1));
+  // The residual lum - page in [-1, 1], in bins of 1 / kBins.
+  std::vector<double> hist(2 * kBins, 0.0);
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* prow = page.ptr<uint8_t>(r / f);
+    px.for_each_row(r, [&](int x, double lum, double) {
+      const double d = lum - prow[x / f] / 255.0;
+      hist[std::clamp(static_cast<int>((d + 1) * kBins), 0, 2 * kBins - 1)] += 1;
+    });
+  }
+  const double total = static_cast<double>(rows) * cols;
+  auto quantile = [&](const std::vector<double>& h, double q) {
+    double acc = 0;
+    for (size_t i = 0; i < h.size(); ++i) {
+      acc += h[i];
+      if (acc >= q * total) return static_cast<int>(i);
+    }
+    return static_cast<int>(h.size()) - 1;
+  };
+  const int median = quantile(hist, 0.5);
+  std::vector<double> deviation(2 * kBins, 0.0);
+  for (int i = 0; i < 2 * kBins; ++i) deviation[std::abs(i - median)] += hist[i];
+  const int mad = quantile(deviation, 0.5);
+  const int reach = std::max(static_cast<int>(kMinInkContrast * kBins), static_cast<int>(std::ceil(kInkDeviations * mad)));
+  double darker = 0, lighter = 0;
+  for (int i = 0; i < 2 * kBins; ++i) {
+    if (i < median - reach) darker += hist[i];
+    if (i > median + reach) lighter += hist[i];
+  }
+  if (darker != lighter) return darker > lighter;
+  double acc = 0;
+  int lum_median = kBins - 1;
+  for (int i = 0; i < kBins; ++i) {
+    acc += lum_hist[i];
+    if (acc >= 0.5 * total) { lum_median = i; break; }
+  }
+  return (lum_median + 0.5) / kBins >= 0.5;
 }
 
 } // namespace
