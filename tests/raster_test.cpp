@@ -2,6 +2,7 @@
 #include "image_helpers.h"
 #include "otvec/errors.h"
 #include "otvec/raster.h"
+#include "otvec/vectorize.h"
 #include "otvec/reconstruct.h"
 #include "raster/page_distance.h"
 
@@ -333,6 +334,37 @@ TEST(Raster, ShadowedPageKeepsItsDarkInk) {
   cv::Mat inverse = 255 - img;
   const RasterPoints ri = read_image_points(write_image(dir, "inverse.png", inverse), o);
   EXPECT_TRUE(ri.inverted);
+}
+
+// A faint line on gray paper with grain: the threshold stays above the page's own noise
+// (hysteresis: a pixel is ink where its group reaches well past it), and the faint ink weighs
+// as dark ink would. Before, Otsu's threshold split the noise itself: most points were grain.
+TEST(Raster, FaintLineOnNoisyPaperIsFoundAndWeighsAsInk) {
+  TempDir dir;
+  cv::Mat img(200, 300, CV_8UC1, cv::Scalar(205));
+  cv::line(img, {20, 100}, {280, 100}, cv::Scalar(176), 2);
+  cv::Mat noise(img.size(), CV_16SC1);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 7);
+  cv::Mat noisy;
+  img.convertTo(noisy, CV_16SC1);
+  noisy += noise;
+  noisy.convertTo(img, CV_8UC1);
+  const std::string path = write_image(dir, "faint.png", img);
+  RasterOptions o = otvec::default_raster_options();
+  o.stroke_widths = o.contract = false;
+  const RasterPoints rp = read_image_points(path, o);
+  EXPECT_FALSE(rp.inverted);
+  ASSERT_GT(rp.points.points.size(), 300u);
+  size_t near_line = 0;
+  double heaviest = 0;
+  for (const WeightedPoint& p : rp.points.points) {
+    near_line += std::abs(p.y - 100.5) < 4 && p.x > 15 && p.x < 285;
+    heaviest = std::max(heaviest, p.mass);
+  }
+  EXPECT_GT(near_line, 0.9 * rp.points.points.size()) << rp.points.points.size() << " points";
+  EXPECT_GT(near_line, 400u);  // the line's 260 px, two rows of them mostly
+  EXPECT_GT(heaviest, 0.9);    // its darkest pixels weigh as full ink
 }
 
 // Stroke widths from the distance transform, and contraction onto the centreline.

@@ -41,6 +41,11 @@ constexpr double kInkDeviations = 5, kMinInkContrast = 0.05;
 // ... the page's tone taken by a median filter over this radius (px), on a copy this many times smaller.
 constexpr double kPolarityRadius = 30;
 constexpr int kPolarityScale = 5;
+// On a noisy page a pixel is ink above kNoiseLow robust standard deviations of the page's
+// mass where its connected group reaches kNoiseHigh (hysteresis; see noise_floor).
+constexpr double kNoiseLow = 1.5, kNoiseHigh = 3;
+// Faint ink (the darkest tenth of the kept pixels under kFaintInk) is scaled to weigh as dark.
+constexpr double kGainQuantile = 0.9, kFaintInk = 0.5;
 // Peak bytes per pixel of reading an image (decoded pixels and the front end's working maps),
 // bounded from above (otvec-bench's page and an 8000 x 8000 page stay under it).
 constexpr uint64_t kReadBytesPerPixel = 16;
@@ -122,6 +127,30 @@ struct Pixels {
     }
   }
 };
+
+// The mass that the page's own noise reaches: most pixels are page, so the median of the ink
+// measure (before clamping: the noise on both sides of the page's tone) and the median absolute
+// deviation around it are the page's; the floor is their median plus `deviations` robust
+// standard deviations. `hist` has bins of 1 / kBins from -offset. (On a clean page both are
+// about 0, and Otsu's threshold decides.)
+double noise_floor(const std::vector<double>& hist, double offset, double deviations) {
+  double total = 0;
+  for (double h : hist) total += h;
+  if (total <= 0) return 0;
+  auto quantile = [&](const std::vector<double>& h, double q) {
+    double acc = 0;
+    for (size_t i = 0; i < h.size(); ++i) {
+      acc += h[i];
+      if (acc >= q * total) return static_cast<int>(i);
+    }
+    return static_cast<int>(h.size()) - 1;
+  };
+  const int median = quantile(hist, 0.5);
+  std::vector<double> deviation(hist.size(), 0.0);
+  for (int i = 0; i < static_cast<int>(hist.size()); ++i) deviation[std::abs(i - median)] += hist[i];
+  const int mad = quantile(deviation, 0.5);
+  return (median + 0.5 + deviations * 1.4826 * mad) / kBins - offset;
+}
 
 // Otsu's threshold of a histogram over [0, 1].
 double otsu(const std::array<double, kBins>& hist) {
@@ -317,6 +346,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   cv::Mat mass_map;  // CV_32F, when the mode needs whole-image filtering
   std::array<double, kBins> mass_hist{};  // the histogram of mass, when made with the map
   bool have_mass_hist = false;
+  std::vector<double> residual_hist;  // with the page flattened: the ink measure before clamping, in [-1, 1]
   bool dark_ink = true;
   if (opt.mode == RasterMode::Gray) {
     dark_ink = opt.polarity == Polarity::Auto ? detected_dark_ink : opt.polarity == Polarity::DarkInk;
@@ -333,8 +363,11 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
       mass_map = lum;
       // The histogram as integer counts, a band's own, the page's zeros apart.
       std::vector<std::vector<uint64_t>> count(band_count(img.rows), std::vector<uint64_t>(kBins, 0));
+      // And of the ink measure before it is clamped to [0, 1]: the page's noise, both sides of it.
+      std::vector<std::vector<uint64_t>> signed_count(band_count(img.rows), std::vector<uint64_t>(2 * kBins, 0));
       for_row_bands(img.rows, [&](int band, int y0, int y1) {
         std::vector<uint64_t>& c = count[band];
+        std::vector<uint64_t>& sc = signed_count[band];
         uint64_t zeros = 0;
         for (int r = y0; r < y1; ++r) {
           const float* l = lum.ptr<float>(r);
@@ -344,6 +377,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
             // Ink measured against the local page: 0 on the page, 1 at full contrast.
             double ink = dark_ink ? (b[x] - l[x]) / std::max(1e-3f, b[x]) : (l[x] - b[x]) / std::max(1e-3f, 1 - b[x]);
             m[x] = static_cast<float>(std::clamp(ink, 0.0, 1.0));
+            ++sc[std::clamp(static_cast<int>((ink + 1) * kBins), 0, 2 * kBins - 1)];
             if (m[x] > 0) ++c[bin_of(m[x])];
             else ++zeros;
           }
@@ -355,6 +389,9 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
         for (const std::vector<uint64_t>& c : count) total += c[i];
         mass_hist[i] = static_cast<double>(total);
       }
+      residual_hist.assign(2 * kBins, 0.0);
+      for (const std::vector<uint64_t>& c : signed_count)
+        for (int i = 0; i < 2 * kBins; ++i) residual_hist[i] += static_cast<double>(c[i]);
       have_mass_hist = true;
     }
   } else {
@@ -389,20 +426,72 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   auto for_each_mass = [&](auto&& fn) {
     for (int r = 0; r < img.rows; ++r) mass_row(r, fn);
   };
-  double threshold = 0;
+  double threshold = 0, strong = 0;
   if (opt.threshold_kind == ThresholdKind::Value) threshold = opt.threshold;
   if (opt.threshold_kind == ThresholdKind::Otsu) {
     if (!have_mass_hist) for_each_mass([&](int, int, double m) { mass_hist[bin_of(m)] += 1; });
-    threshold = otsu(mass_hist);
+    const double o = otsu(mass_hist);
+    const std::vector<double> plain(mass_hist.begin(), mass_hist.end());
+    const std::vector<double>& noise = residual_hist.empty() ? plain : residual_hist;
+    const double offset = residual_hist.empty() ? 0 : 1;
+    // Where Otsu's threshold falls inside the page's noise (it split the noise itself), the
+    // noise decides: hysteresis between its two floors. Elsewhere Otsu's threshold stands.
+    const double low = noise_floor(noise, offset, kNoiseLow);
+    threshold = strong = o;
+    if (o < low) {
+      threshold = low;
+      strong = std::max(low, noise_floor(noise, offset, kNoiseHigh));
+    }
   }
   out.threshold = threshold;
+  // On a noisy page, hysteresis: a pixel above the threshold is kept where its connected group
+  // (8-connected, above the threshold) holds a pixel above `strong`, the page's noise far behind.
+  cv::Mat group_kept;  // CV_8U by label: 1 where the group is kept
+  cv::Mat labels;
+  if (strong > threshold) {
+    cv::Mat low(img.rows, img.cols, CV_8U);
+    for_row_bands(img.rows, [&](int, int y0, int y1) {
+      for (int r = y0; r < y1; ++r) {
+        uint8_t* l = low.ptr<uint8_t>(r);
+        mass_row(r, [&](int x, int, double m) { l[x] = m > 0 && m >= threshold ? 255 : 0; });
+      }
+    });
+    const int n = cv::connectedComponents(low, labels, 8, CV_32S);
+    group_kept = cv::Mat::zeros(1, n, CV_8U);
+    for (int r = 0; r < img.rows; ++r) {
+      const int* lab = labels.ptr<int>(r);
+      mass_row(r, [&](int x, int, double m) {
+        if (m >= strong) group_kept.at<uint8_t>(0, lab[x]) = 1;
+      });
+    }
+    group_kept.at<uint8_t>(0, 0) = 0;  // the background
+  }
+  // Faint ink weighs as dark ink: the kept pixels' masses are scaled so that the darkest tenth
+  // of them reach 1 (a drawing in pale pencil is the same drawing as in black ink).
+  double gain = 1;
+  if (opt.mode == RasterMode::Gray && opt.threshold_kind == ThresholdKind::Otsu) {
+    double kept_total = 0;
+    for (int i = bin_of(threshold); i < kBins; ++i) kept_total += mass_hist[i];
+    double acc = 0;
+    for (int i = bin_of(threshold); i < kBins; ++i) {
+      acc += mass_hist[i];
+      if (acc >= kGainQuantile * kept_total) {
+        const double q = (i + 0.5) / kBins;
+        if (q < kFaintInk) gain = 1 / q;
+        break;
+      }
+    }
+  }
+  auto keep = [&](int x, int y, double m) {
+    return m > 0 && m >= threshold && (labels.empty() || group_kept.at<uint8_t>(0, labels.at<int>(y, x)));
+  };
   std::vector<WeightedPoint>& pts = out.points.points;
   // The kept pixels in row-major order: each row's count, then each row's points in their place.
   std::vector<size_t> first_point(img.rows + 1, 0);
   for_row_bands(img.rows, [&](int, int y0, int y1) {
     for (int r = y0; r < y1; ++r) {
       size_t n = 0;
-      mass_row(r, [&](int, int, double m) { n += m > 0 && m >= threshold; });
+      mass_row(r, [&](int x, int y, double m) { n += keep(x, y, m); });
       first_point[r + 1] = n;
     }
   });
@@ -423,13 +512,14 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
     for (int r = y0; r < y1; ++r) {
       size_t i = first_point[r];
       mass_row(r, [&](int x, int y, double m) {
-        if (m <= 0 || m < threshold) return;
-        pts[i++] = {(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : m) * pixel_mass, 0};
+        if (!keep(x, y, m)) return;
+        pts[i++] = {(x + 0.5) * unit_len, (y + 0.5) * unit_len, (opt.binary ? 1.0 : std::min(1.0, m * gain)) * pixel_mass, 0};
         if (!kept.empty()) kept.at<uint8_t>(y, x) = static_cast<uint8_t>(1 + std::lround(std::min(m, 1.0) * 254));
       });
     }
   });
   // The image and its mass are done with: their memory goes before the stroke maps are made.
+  labels.release();
   mass_map.release();
   img.release();
   out.kept_pixels = pts.size();
