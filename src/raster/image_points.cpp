@@ -128,15 +128,12 @@ struct Pixels {
   }
 };
 
-// The mass that the page's own noise reaches: most pixels are page, so the median of the ink
-// measure (before clamping: the noise on both sides of the page's tone) and the median absolute
-// deviation around it are the page's; the floor is their median plus `deviations` robust
-// standard deviations. `hist` has bins of 1 / kBins from -offset. (On a clean page both are
-// about 0, and Otsu's threshold decides.)
-double noise_floor(const std::vector<double>& hist, double offset, double deviations) {
+// The median bin of a histogram and the median absolute deviation around it, in bins
+// ({-1, 0} for an empty histogram).
+std::pair<int, int> median_and_mad(const std::vector<double>& hist) {
   double total = 0;
   for (double h : hist) total += h;
-  if (total <= 0) return 0;
+  if (total <= 0) return {-1, 0};
   auto quantile = [&](const std::vector<double>& h, double q) {
     double acc = 0;
     for (size_t i = 0; i < h.size(); ++i) {
@@ -148,7 +145,17 @@ double noise_floor(const std::vector<double>& hist, double offset, double deviat
   const int median = quantile(hist, 0.5);
   std::vector<double> deviation(hist.size(), 0.0);
   for (int i = 0; i < static_cast<int>(hist.size()); ++i) deviation[std::abs(i - median)] += hist[i];
-  const int mad = quantile(deviation, 0.5);
+  return {median, quantile(deviation, 0.5)};
+}
+
+// The mass that the page's own noise reaches: most pixels are page, so the median of the ink
+// measure (before clamping: the noise on both sides of the page's tone) and the median absolute
+// deviation around it are the page's; the floor is their median plus `deviations` robust
+// standard deviations. `hist` has bins of 1 / kBins from -offset. (On a clean page both are
+// about 0, and Otsu's threshold decides.)
+double noise_floor(const std::vector<double>& hist, double offset, double deviations) {
+  const auto [median, mad] = median_and_mad(hist);
+  if (median < 0) return 0;
   return (median + 0.5 + deviations * 1.4826 * mad) / kBins - offset;
 }
 
@@ -226,18 +233,7 @@ bool is_dark_ink(const Pixels& px) {
     });
   }
   const double total = static_cast<double>(rows) * cols;
-  auto quantile = [&](const std::vector<double>& h, double q) {
-    double acc = 0;
-    for (size_t i = 0; i < h.size(); ++i) {
-      acc += h[i];
-      if (acc >= q * total) return static_cast<int>(i);
-    }
-    return static_cast<int>(h.size()) - 1;
-  };
-  const int median = quantile(hist, 0.5);
-  std::vector<double> deviation(2 * kBins, 0.0);
-  for (int i = 0; i < 2 * kBins; ++i) deviation[std::abs(i - median)] += hist[i];
-  const int mad = quantile(deviation, 0.5);
+  const auto [median, mad] = median_and_mad(hist);
   const int reach = std::max(static_cast<int>(kMinInkContrast * kBins), static_cast<int>(std::ceil(kInkDeviations * mad)));
   double darker = 0, lighter = 0;
   for (int i = 0; i < 2 * kBins; ++i) {
