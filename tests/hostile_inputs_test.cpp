@@ -115,6 +115,7 @@ TEST(Hostile, EachInputHasItsCodeAndMessageAndLeavesNoFile) {
       {img + " --color red", 1, "--color 'red': expected #rrggbb"},
       {img + " --background '#12345'", 1, "--background"},
       {img + " -f pdf -o /dev/full", 3, "cannot write '/dev/full': No space left on device"},
+      {img + " --stats /dev/full -o " + dir.path("stats-out.svg"), 3, "cannot write '/dev/full'"},
   };
   for (const Case& c : cases) {
     const Outcome r = run(c.args + (c.args.find(" -o ") == std::string::npos ? " -o " + out : ""));
