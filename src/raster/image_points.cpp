@@ -205,17 +205,26 @@ bool is_dark_ink(const Pixels& px) {
   if (rows == 0 || cols == 0) return true;
   const int f = kPolarityScale;
   const int sr = (rows + f - 1) / f, sc = (cols + f - 1) / f;
+  // On OpenCV's threads, each band its own histograms (of counts: their sum is the same for any
+  // split); the cells of the small copy by bands of whole cell rows, each summed in row order.
   std::vector<double> sum(static_cast<size_t>(sr) * sc, 0.0), count(sum.size(), 0.0);
+  std::vector<std::array<double, kBins>> band_lum(band_count(sr));
+  for (auto& h : band_lum) h.fill(0);
+  for_row_bands(sr, [&](int band, int y0, int y1) {
+    std::array<double, kBins>& lum_hist = band_lum[band];
+    for (int r = y0 * f; r < std::min(rows, y1 * f); ++r) {
+      double* srow = sum.data() + static_cast<size_t>(r / f) * sc;
+      double* crow = count.data() + static_cast<size_t>(r / f) * sc;
+      px.for_each_row(r, [&](int x, double lum, double) {
+        srow[x / f] += lum;
+        crow[x / f] += 1;
+        lum_hist[bin_of(lum)] += 1;
+      });
+    }
+  });
   std::array<double, kBins> lum_hist{};
-  for (int r = 0; r < rows; ++r) {
-    double* srow = sum.data() + static_cast<size_t>(r / f) * sc;
-    double* crow = count.data() + static_cast<size_t>(r / f) * sc;
-    px.for_each_row(r, [&](int x, double lum, double) {
-      srow[x / f] += lum;
-      crow[x / f] += 1;
-      lum_hist[bin_of(lum)] += 1;
-    });
-  }
+  for (const auto& h : band_lum)
+    for (int i = 0; i < kBins; ++i) lum_hist[i] += h[i];
   cv::Mat small(sr, sc, CV_8U), page;
   for (int y = 0; y < sr; ++y)
     for (int x = 0; x < sc; ++x) {
@@ -224,14 +233,20 @@ bool is_dark_ink(const Pixels& px) {
     }
   cv::medianBlur(small, page, std::max(3, 2 * static_cast<int>(std::ceil(kPolarityRadius / f)) + 1));
   // The residual lum - page in [-1, 1], in bins of 1 / kBins.
+  std::vector<std::vector<double>> band_hist(band_count(rows), std::vector<double>(2 * kBins, 0.0));
+  for_row_bands(rows, [&](int band, int y0, int y1) {
+    std::vector<double>& h = band_hist[band];
+    for (int r = y0; r < y1; ++r) {
+      const uint8_t* prow = page.ptr<uint8_t>(r / f);
+      px.for_each_row(r, [&](int x, double lum, double) {
+        const double d = lum - prow[x / f] / 255.0;
+        h[std::clamp(static_cast<int>((d + 1) * kBins), 0, 2 * kBins - 1)] += 1;
+      });
+    }
+  });
   std::vector<double> hist(2 * kBins, 0.0);
-  for (int r = 0; r < rows; ++r) {
-    const uint8_t* prow = page.ptr<uint8_t>(r / f);
-    px.for_each_row(r, [&](int x, double lum, double) {
-      const double d = lum - prow[x / f] / 255.0;
-      hist[std::clamp(static_cast<int>((d + 1) * kBins), 0, 2 * kBins - 1)] += 1;
-    });
-  }
+  for (const auto& h : band_hist)
+    for (int i = 0; i < 2 * kBins; ++i) hist[i] += h[i];
   const double total = static_cast<double>(rows) * cols;
   const auto [median, mad] = median_and_mad(hist);
   const int reach = std::max(static_cast<int>(kMinInkContrast * kBins), static_cast<int>(std::ceil(kInkDeviations * mad)));
