@@ -16,6 +16,14 @@ option(OTVEC_BUILD_TOOLS "Build the otvec command line and benchmark" ON)
 option(OTVEC_BUILD_BENCH "With the tools, also build otvec-bench" ON)
 option(OTVEC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OTVEC_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(OTVEC_BUILD_PYTHON "Build the Python module (pybind11; not with sanitizers or fuzzing)" ON)
+if(OTVEC_SANITIZE OR OTVEC_FUZZ)
+  set(OTVEC_BUILD_PYTHON OFF)
+endif()
+if(OTVEC_BUILD_PYTHON)
+  # The static libraries go into the module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 if(OTVEC_SANITIZE OR OTVEC_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -54,6 +62,7 @@ add_library(otvec
   src/transport/nearest_segment.cpp
   src/transport/reconstruct.cpp
   src/raster/image_points.cpp
+  src/raster/pixel_points.cpp
   src/raster/stroke_width.cpp
   src/raster/image_decode.cpp
   src/raster/image_allocator.cpp
@@ -116,12 +125,18 @@ target_include_directories(otvec_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(OTVEC_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
-  add_executable(otvec_cli tools/otvec_main.cpp tools/cli_options.cpp tools/compare_command.cpp)
+  # The command line's options (names, defaults, checks) and statistics: the CLI's and the Python module's.
+  add_library(otvec_cli_options STATIC tools/cli_options.cpp tools/cli_stats.cpp)
+  target_include_directories(otvec_cli_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  target_compile_options(otvec_cli_options PRIVATE ${OTVEC_WARNINGS})
+  target_compile_definitions(otvec_cli_options PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(otvec_cli_options PUBLIC otvec::otvec CLI11::CLI11 nlohmann_json::nlohmann_json)
+  add_executable(otvec_cli tools/otvec_main.cpp tools/compare_command.cpp)
   set_target_properties(otvec_cli PROPERTIES OUTPUT_NAME otvec)
   target_compile_options(otvec_cli PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(otvec_cli PRIVATE otvec::otvec otvec::eval CLI11::CLI11 nlohmann_json::nlohmann_json opencv_core opencv_imgproc
-                        PkgConfig::CAIRO)
+  target_link_libraries(otvec_cli PRIVATE otvec_cli_options otvec::otvec otvec::eval CLI11::CLI11 nlohmann_json::nlohmann_json
+                        opencv_core opencv_imgproc PkgConfig::CAIRO)
   target_include_directories(otvec_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS otvec_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
@@ -131,6 +146,10 @@ if(OTVEC_BUILD_TOOLS AND OTVEC_BUILD_BENCH)
   target_compile_options(otvec_bench PRIVATE ${OTVEC_WARNINGS})
   target_link_libraries(otvec_bench PRIVATE otvec::otvec otvec::eval CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
   target_include_directories(otvec_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endif()
+
+if(OTVEC_BUILD_TOOLS AND OTVEC_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(OTVEC_BUILD_TESTS)

@@ -11,6 +11,7 @@ packages=(
   libtinyxml2-dev librsvg2-dev poppler-utils potrace
   clang-14 libclang-rt-14-dev
   python3 python3-numpy python3-scipy
+  python3-dev pybind11-dev python3-pytest python3-dask python3-distributed
 )
 
 missing=()

@@ -50,6 +50,7 @@ if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
   add_test(NAME Package.InstalledLibraryServesAConsumer
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-check -DIMAGE=${PROJECT_SOURCE_DIR}/samples/la02_church.png
+                   -DPYTHON=${OTVEC_PYTHON_EXECUTABLE} -DPYDIR=${OTVEC_PYTHON_INSTALL_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
 endif()
 
@@ -60,4 +61,16 @@ if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME Golden.OutputsMatchTheManifest
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:otvec_cli>)
+endif()
+
+# The Python module and its Dask batches (pytest, python/tests): the module against the command
+# line, and a LocalCluster of two worker processes.
+if(OTVEC_BUILD_TOOLS AND OTVEC_BUILD_PYTHON)
+  foreach(part module batch)
+    add_test(NAME Python.${part}
+             COMMAND ${OTVEC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${PROJECT_SOURCE_DIR}/python/tests/test_${part}.py)
+    set_tests_properties(Python.${part} PROPERTIES TIMEOUT 600 ENVIRONMENT
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OTVEC_BINARY=$<TARGET_FILE:otvec_cli>")
+  endforeach()
 endif()

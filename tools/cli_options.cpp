@@ -74,16 +74,8 @@ void check_values(const CLI::App& app, const Settings& s) {
   set_polarity_and_threshold(false, false, s.threshold, probe);
 }
 
-} // namespace
-
-int parse_command_line(int argc, const char* const* argv, Command& command, std::ostream& out, std::ostream& err) {
-  Settings& s = command.settings;
-  CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
-               "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
-               "'x y [mass]' a line; '-' reads one from standard input).\n"
-               "otvec compare IMAGE RESULT.svg... scores vector results against an image (otvec compare --help).",
-               "otvec"};
-  app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
+// The options, each bound to its field of `s`: the command line's and the Python module's.
+void add_options(CLI::App& app, Settings& s) {
   app.add_option("INPUT", s.inputs, "images or point sets")->required();
   app.add_option("-o,--output", s.outputs, "output file (repeatable); format from the extension: .svg .pdf .ps .eps "
                                            ".png .txt .json .dxf; '-' writes SVG to stdout (default: INPUT stem .svg)");
@@ -155,6 +147,19 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
   app.add_flag("-v,--verbose", s.verbose, "details on stderr");
   app.add_option("-j,--jobs", s.jobs, "process N inputs in parallel (default: the number of cores)");
   app.add_option("--threads", s.threads, "threads per input for the engine (default: the cores left to each job); the result does not depend on it");
+}
+
+} // namespace
+
+int parse_command_line(int argc, const char* const* argv, Command& command, std::ostream& out, std::ostream& err) {
+  Settings& s = command.settings;
+  CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
+               "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
+               "'x y [mass]' a line; '-' reads one from standard input).\n"
+               "otvec compare IMAGE RESULT.svg... scores vector results against an image (otvec compare --help).",
+               "otvec"};
+  app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
+  add_options(app, s);
 
   try {
     app.parse(argc, argv);
@@ -278,6 +283,34 @@ otvec::ExportOptions export_options(const Settings& s) {
   xo.draw_isolated = s.dots;
   xo.min_isolated_mass = s.min_dot_mass >= 0 ? s.min_dot_mass : 0;
   return xo;
+}
+
+Settings parse_settings(const std::vector<std::string>& args) {
+  Command command;
+  Settings& s = command.settings;
+  CLI::App app{"otvec", "otvec"};
+  add_options(app, s);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  reversed.push_back("-");  // an input, which the options need not name
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw Failure{kUsage, printable(e.what(), 300)};
+  }
+  check_values(app, s);
+  s.inputs.clear();
+  return s;
+}
+
+std::vector<std::string> option_names(bool flags_only) {
+  Settings s;
+  CLI::App app{"otvec", "otvec"};
+  add_options(app, s);
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app.get_options())
+    if (!flags_only || o->get_expected_max() == 0)
+      for (const std::string& n : o->get_lnames()) names.push_back(n);
+  return names;
 }
 
 } // namespace otvec_cli

@@ -82,6 +82,14 @@ struct Command {
 //! errors to `err`. Returns -1 to go on with `command`, else the exit code to end with.
 int parse_command_line(int argc, const char* const* argv, Command& command, std::ostream& out, std::ostream& err);
 
+//! \brief Parses and checks options alone, as the command line takes them (no input named,
+//! no output planned): for a caller that takes the command line's options by name.
+//! \throw Failure with kUsage and the command line's message
+Settings parse_settings(const std::vector<std::string>& args);
+
+//! The long names of every option ("tolerance", "no-invert", ...), or of the flags alone (options without a value).
+std::vector<std::string> option_names(bool flags_only = false);
+
 //! The pipeline's options for these settings (the engine's progress and the stage messages
 //! are the caller's).
 otvec::VectorizeOptions vectorize_options(const Settings& s);

@@ -3,6 +3,7 @@
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input, 3 output failure.
 #include "cli_options.h"
+#include "cli_stats.h"
 #include "compare_command.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
@@ -77,60 +78,6 @@ void write_stdout(const std::string& bytes) {
   }
 }
 
-nlohmann::ordered_json stats_json(const Settings& s, const Job& job, const otvec::VectorizeResult& v, double seconds_export,
-                                  double seconds_total) {
-  const otvec::ReconstructResult& res = v.reconstruction;
-  const otvec::Reconstruction& r = res.result;
-  const otvec::ReconstructOptions& eo = v.engine;
-  const otvec::TidyStats& tidied = v.tidy;
-  nlohmann::ordered_json j;
-  j["input"] = job.input;
-  j["points"] = v.input.points.size();
-  if (v.image) j["ink_pixels"] = v.ink_pixels;  // before contracted points within a cell merged
-  j["total_mass"] = v.input.total_mass();
-  j["vertices"] = r.vertices.size();
-  j["edges"] = r.edges.size();
-  j["isolated_vertices"] = r.isolated.size();
-  j["polylines"] = otvec::chain_polylines(r).size();
-  j["cost"] = r.cost;
-  j["normal_cost"] = r.normal_cost;
-  j["tangential_cost"] = r.tangential_cost;
-  j["complete"] = r.complete;
-  if (v.image) j["speck_fraction"] = v.speck_fraction;
-  if (v.image) j["inverted"] = v.inverted;  // light ink on a dark page
-  j["seconds"] = {{"load", v.seconds_load},
-                  {"triangulate", res.stats.seconds_triangulate},
-                  {"simplify", res.stats.seconds_simplify},
-                  {"exhaustive", res.stats.seconds_exhaustive},
-                  {"extract", res.stats.seconds_extract},
-                  {"reconstruct", v.seconds_reconstruct},
-                  {"tidy", v.seconds_tidy},
-                  {"export", seconds_export},
-                  {"total", seconds_total}};
-  j["engine"] = s.engine;
-  j["collapses"] = res.stats.collapses;
-  j["initial_vertices"] = res.stats.initial_vertices;
-  j["exhaustive_from"] = res.stats.exhaustive_from;
-  j["flips"] = res.stats.flips;
-  j["relocations"] = res.stats.relocations;
-  j["blocked_collapses"] = res.stats.blocked;
-  j["tolerance_rejections"] = res.stats.tolerance_rejections;
-  j["known_failures"] = res.stats.known_failures;
-  j["simulations"] = res.stats.simulations;
-  j["pruned_by_bounds"] = res.stats.pruned;
-  if (v.tidied) j["tidy"] = {{"hooks", tidied.hooks}, {"snapped", tidied.snapped}, {"light", tidied.light}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"rungs", tidied.rungs}, {"pruned", tidied.pruned}, {"forks", tidied.forks}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"settled", tidied.settled}, {"curved", tidied.curved}};
-  nlohmann::ordered_json levels = nlohmann::ordered_json::array();
-  for (size_t i = 0; i < res.levels.size(); ++i)
-    levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},
-                      {"edges", res.levels[i].edges.size()}, {"cost", res.levels[i].cost}});
-  if (!res.levels.empty()) j["levels"] = levels;
-  j["options"] = {{"vertices", eo.target_vertices}, {"tolerance", eo.tolerance}, {"sample", eo.sample_size},
-                  {"relocation", eo.relocation_steps}, {"init_points", eo.init_points}, {"relevance", eo.relevance},
-                  {"seed", eo.seed}, {"max_width", eo.max_width}, {"mode", s.mode}, {"threshold", s.threshold},
-                  {"threshold_used", v.threshold}, {"max_points", s.max_points}, {"scale", s.scale}};
-  return j;
-}
-
 nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar) {
   const auto t0 = Clock::now();
   Progress progress;
@@ -193,7 +140,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
         std::to_string(secs(t0, t3)) + " s" + (v.inverted ? " (read as light ink on a dark page; --no-invert if not)" : "") + "\n");
   // The stages make the total: what lies between the library's stages and the writing (microseconds) is the export's.
   const double total = secs(t0, t3);
-  return stats_json(s, job, v, total - v.seconds_load - v.seconds_reconstruct - v.seconds_tidy, total);
+  return stats_json(s, job.input, v, total - v.seconds_load - v.seconds_reconstruct - v.seconds_tidy, total);
 }
 
 void on_signal(int sig) {

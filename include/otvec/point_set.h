@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,19 @@ struct PointSet {
   double total_mass() const;
   //! True when the set came from an image (it has a frame).
   bool has_frame() const { return width > 0 && height > 0; }
+};
+
+//! A uniform random subset of at most `max_points` of the points offered one by one (reservoir
+//! sampling), seeded: the subset read_point_set keeps.
+class PointReservoir {
+ public:
+  PointReservoir(size_t max_points, uint64_t seed);  //!< max_points 0: keep all
+  void offer(const WeightedPoint& p);               //!< the next point
+  std::vector<WeightedPoint> take() { return std::move(kept_); }  //!< the points kept, once
+ private:
+  size_t max_ = 0, seen_ = 0;
+  std::mt19937_64 rng_;
+  std::vector<WeightedPoint> kept_;
 };
 
 //! \brief Reads a text point set: one point a line, `x y` or `x y mass`, separated by

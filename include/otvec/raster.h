@@ -80,6 +80,20 @@ RasterPoints read_image_points(const std::string& path, const RasterOptions& opt
 RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
                                  const RasterOptions& options);
 
+//! Pixels in memory: rows top to bottom, channels interleaved.
+struct PixelView {
+  const void* data = nullptr;  //!< the first row's first byte
+  int width = 0, height = 0;   //!< pixels
+  int channels = 1;            //!< 1 gray, 2 gray and alpha, 3 RGB, 4 RGBA (red first, not OpenCV's BGR)
+  int bits = 8;                //!< bits a channel: 8 or 16 (native byte order)
+  size_t row_bytes = 0;        //!< bytes from one row to the next (0: packed)
+};
+
+//! \brief The same from pixels in memory (copied); `name` is used in messages. The pixels of a
+//! decoded file give the points of the file.
+//! \throw InvalidInput for a bad shape, depth or option, or no ink above the threshold
+RasterPoints pixel_points(const PixelView& pixels, const std::string& name, const RasterOptions& options);
+
 //! True when the file name looks like an image OpenCV can read (by extension).
 bool looks_like_image(const std::string& path);
 

@@ -85,6 +85,10 @@ bool looks_like_point_set(const std::string& path);
 //!        input over the memory limit (the message says which option raises it)
 VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& options);
 
+//! \brief Runs the pipeline on pixels in memory (a numpy array, a frame); `name` is used in
+//! messages. The pixels of an image file give what vectorize_file gives on the file.
+VectorizeResult vectorize_pixels(const PixelView& pixels, const VectorizeOptions& options, const std::string& name);
+
 //! \brief Runs the pipeline on an image already decoded into points (read_image_points).
 VectorizeResult vectorize_raster(RasterPoints points, const VectorizeOptions& options, const std::string& name);
 

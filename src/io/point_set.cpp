@@ -77,11 +77,24 @@ double parse_number(std::string_view f, const std::string& name, size_t line_no,
 
 } // namespace
 
+PointReservoir::PointReservoir(size_t max_points, uint64_t seed) : max_(max_points), rng_(seed) {}
+
+void PointReservoir::offer(const WeightedPoint& p) {
+  // Algorithm R: a uniform subset, streamed.
+  ++seen_;
+  if (max_ == 0 || kept_.size() < max_) {
+    kept_.push_back(p);
+  } else {
+    const size_t j = std::uniform_int_distribution<size_t>(0, seen_ - 1)(rng_);
+    if (j < max_) kept_[j] = p;
+  }
+}
+
 PointSet read_point_set(std::istream& in, const std::string& name, size_t max_points, uint64_t seed) {
   PointSet set;
   std::string line;
-  size_t line_no = 0, seen = 0;
-  std::mt19937_64 rng(seed);
+  size_t line_no = 0;
+  PointReservoir kept(max_points, seed);
   while (std::getline(in, line)) {
     ++line_no;
     std::string_view view(line);
@@ -98,16 +111,10 @@ PointSet read_point_set(std::istream& in, const std::string& name, size_t max_po
       p.mass = parse_number(fields[2], name, line_no, "mass");
       if (!(p.mass > 0)) fail(name, line_no, "mass " + shown(fields[2]) + " is not positive");
     }
-    // Reservoir sampling (algorithm R) when the set is capped: a uniform subset, streamed.
-    ++seen;
-    if (max_points == 0 || set.points.size() < max_points) {
-      set.points.push_back(p);
-    } else {
-      const size_t j = std::uniform_int_distribution<size_t>(0, seen - 1)(rng);
-      if (j < max_points) set.points[j] = p;
-    }
+    kept.offer(p);
   }
   if (in.bad()) throw IoError("cannot read '" + name + "': read error");
+  set.points = kept.take();
   if (set.points.empty()) throw InvalidInput("cannot read '" + name + "': no points in it");
   return set;
 }

@@ -151,6 +151,14 @@ VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& 
   return run(from_raster(std::move(rp)), std::move(mask), opt, path, start);
 }
 
+VectorizeResult vectorize_pixels(const PixelView& pixels, const VectorizeOptions& opt, const std::string& name) {
+  const auto start = Clock::now();
+  say(opt, "reading image");
+  RasterPoints rp = pixel_points(pixels, name, raster_for(opt));
+  InkMask mask = std::move(rp.mask);
+  return run(from_raster(std::move(rp)), std::move(mask), opt, name, start);
+}
+
 VectorizeResult vectorize_raster(RasterPoints rp, const VectorizeOptions& opt, const std::string& name) {
   InkMask mask = std::move(rp.mask);
   return run(from_raster(std::move(rp)), std::move(mask), opt, name, Clock::now());

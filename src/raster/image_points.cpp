@@ -9,6 +9,7 @@
 #include "raster/row_bands.h"
 #include "raster/stroke_width.h"
 #include "raster/page_distance.h"
+#include "raster/points_from_image.h"
 #include "otvec/memory_limit.h"
 
 #include <opencv2/core.hpp>
@@ -280,13 +281,21 @@ RasterPoints read_image_points(const std::string& path, const RasterOptions& opt
   return decode_image_points(detail::read_image_file(path, limit), path, options);
 }
 
-RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
-                                 const RasterOptions& opt) {
+namespace detail {
+
+void check_raster_options(const RasterOptions& opt) {
   if (opt.threshold_kind == ThresholdKind::Value && !(opt.threshold >= 0 && opt.threshold <= 1))
     throw InvalidInput("threshold must be in [0, 1]");
   if (!(opt.scale > 0 && opt.scale <= 1)) throw InvalidInput("scale must be in (0, 1]");
   if (!(opt.blur >= 0) || !(opt.background_radius >= 0)) throw InvalidInput("blur and background radius must be >= 0");
   if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
+}
+
+} // namespace detail
+
+RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
+                                 const RasterOptions& opt) {
+  detail::check_raster_options(opt);
   if (bytes.empty()) bad(name, "the file is empty");
   uint64_t hw = 0, hh = 0;
   if (!image_header_size(bytes, hw, hh))
@@ -315,6 +324,12 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   } catch (const IoError& e) {
     throw IoError("cannot read '" + name + "': " + e.what());
   }
+  return detail::points_from_image(std::move(img), warning, name, opt);
+}
+
+namespace detail {
+
+RasterPoints points_from_image(cv::Mat img, const std::string& warning, const std::string& name, const RasterOptions& opt) {
   if (img.empty()) bad(name, "not an image, or a corrupt or truncated one");
   if (img.rows == 0 || img.cols == 0) bad(name, "the image has zero size");
   if (static_cast<uint64_t>(img.rows) * img.cols > opt.max_pixels) bad(name, "the image is over the pixel limit");
@@ -578,5 +593,7 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   }
   return out;
 }
+
+} // namespace detail
 
 } // namespace otvec

@@ -16,4 +16,13 @@ if(NOT out MATCHES "^edges [1-9]")
   message(FATAL_ERROR "the consumer printed: ${out}")
 endif()
 message(STATUS "${out}")
+# The Python package, installed under the prefix where Debian's python3 looks (PYDIR).
+if(PYTHON)
+  run(${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK}/prefix/${PYDIR}" ${PYTHON} -c
+      "import otvec\nr = otvec.vectorize('${IMAGE}')\nprint(otvec.__file__)\nprint('edges', len(r.edges))")
+  if(NOT out MATCHES "^${WORK}/prefix/${PYDIR}/otvec/__init__.py\nedges [1-9]")
+    message(FATAL_ERROR "the installed Python package printed: ${out}")
+  endif()
+  message(STATUS "${out}")
+endif()
 file(REMOVE_RECURSE "${WORK}")
