@@ -70,6 +70,9 @@ add_library(otvec
   src/raster/image_file.cpp
   src/raster/page_distance.cpp
   src/export/polylines.cpp
+  src/curves/fit_curves.cpp
+  src/curves/ink_along.cpp
+  src/curves/flatten_curve.cpp
   src/export/page.cpp
   src/export/safe_file.cpp
   src/export/line_art_writer.cpp

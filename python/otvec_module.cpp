@@ -101,6 +101,33 @@ class Result {
     }
     return out;
   }
+  // Each path as (pieces, 4, 2): start, control points, end of each cubic (a straight piece's
+  // control points are its ends).
+  py::list curves() const {
+    py::list out;
+    for (const otvec::CurvePath& c : rec().curves) {
+      py::array_t<double> a({c.pieces.size(), size_t{4}, size_t{2}});
+      auto m = a.mutable_unchecked<3>();
+      otvec::Vec2 at = c.start;
+      for (size_t i = 0; i < c.pieces.size(); ++i) {
+        const otvec::CurvePiece& p = c.pieces[i];
+        const otvec::Vec2 q[4] = {at, p.straight ? at : p.c1, p.straight ? p.end : p.c2, p.end};
+        for (int k = 0; k < 4; ++k) m(i, k, 0) = q[k].x, m(i, k, 1) = q[k].y;
+        at = p.end;
+      }
+      out.append(a);
+    }
+    return out;
+  }
+  std::vector<std::vector<bool>> curve_corners() const {
+    std::vector<std::vector<bool>> out;
+    for (const otvec::CurvePath& c : rec().curves) {
+      std::vector<bool> k;
+      for (const otvec::CurvePiece& p : c.pieces) k.push_back(p.corner);
+      out.push_back(k);
+    }
+    return out;
+  }
   std::vector<double> widths() const {
     const otvec::Reconstruction& r = rec();
     std::vector<double> out;
@@ -140,7 +167,7 @@ class Result {
   std::vector<std::string> warnings() const { return run_->v.warnings; }
   std::string stats_json() const {
     const otvec::VectorizeResult& v = run_->v;
-    const double total = v.seconds_load + v.seconds_reconstruct + v.seconds_tidy;
+    const double total = v.seconds_load + v.seconds_reconstruct + v.seconds_tidy + v.seconds_curves;
     return otvec_cli::stats_json(run_->settings, run_->name, v, 0, total).dump(2);
   }
   std::vector<Result> levels() const {
@@ -317,6 +344,10 @@ PYBIND11_MODULE(_otvec, m) {
       .def_property_readonly("polylines", &Result::polylines,
                              "list of (k, 2) float arrays, one a chain of edges (a closed one ends at its first point)")
       .def_property_readonly("widths", &Result::widths, "the stroke width of each polyline, input units")
+      .def_property_readonly("curves", &Result::curves,
+                             "the polylines as cubic Bezier pieces: one (k, 4, 2) array a polyline, rows start, "
+                             "control, control, end (empty with curves='off')")
+      .def_property_readonly("curve_corners", &Result::curve_corners, "whether each piece ends at a corner")
       .def_property_readonly("closed", &Result::closed, "whether each polyline is closed")
       .def_property_readonly("vertices", &Result::vertices, "(n, 2) vertex positions")
       .def_property_readonly("edges", &Result::edges, "(e, 2) vertex indices of the kept edges")

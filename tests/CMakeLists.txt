@@ -23,6 +23,7 @@ target_include_directories(raster_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the
 otvec_test(image_decode_test PNG::PNG JPEG::JPEG)
 target_include_directories(image_decode_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's PNG and JPEG decoders
 otvec_test(width_test)
+otvec_test(curves_test)
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 

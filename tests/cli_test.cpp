@@ -88,12 +88,12 @@ TEST(Cli, WritesEveryFormatAndStats) {
     for (const char* key : {"input", "points", "total_mass", "vertices", "edges", "isolated_vertices", "polylines", "cost",
                             "normal_cost", "tangential_cost", "seconds", "engine", "options"})
       EXPECT_TRUE(st.contains(key)) << key;
-    for (const char* key : {"load", "triangulate", "simplify", "extract", "reconstruct", "tidy", "export", "total"})
+    for (const char* key : {"load", "triangulate", "simplify", "extract", "reconstruct", "tidy", "curves", "export", "total"})
       EXPECT_TRUE(st["seconds"].contains(key)) << key;
-    // The four stages follow each other: they make the total.
+    // The five stages follow each other: they make the total.
     const nlohmann::json& sec = st["seconds"];
     EXPECT_NEAR(sec["load"].get<double>() + sec["reconstruct"].get<double>() + sec["tidy"].get<double>() +
-                    sec["export"].get<double>(), sec["total"].get<double>(), 1e-6);
+                    sec["curves"].get<double>() + sec["export"].get<double>(), sec["total"].get<double>(), 1e-6);
     EXPECT_LE(sec["simplify"].get<double>(), sec["reconstruct"].get<double>());
     EXPECT_EQ(st["edges"].get<size_t>(), count_lines(dir.path("out.txt")));
     EXPECT_EQ(st["polylines"].get<size_t>(), count_in_file(dir.path("out.svg"), "<path"));

@@ -43,6 +43,8 @@ void check_values(const CLI::App& app, const Settings& s) {
   at_least_0("--min-dot-mass", s.min_dot_mass);
   at_least_0("--blur", s.blur);
   at_least_0("--flatten", s.flatten);
+  at_least_0("--curve-tolerance", s.curve_tolerance);
+  if (!(s.corner_angle >= 0 && s.corner_angle <= 180)) throw Failure{kUsage, "--corner-angle must be between 0 and 180 degrees"};
   if (given("--init-cell") && !(std::isfinite(s.init_cell) && (s.init_cell >= 0 || s.init_cell == -1)))
     throw Failure{kUsage, "--init-cell must be a finite number >= 0, or -1"};
   if (!(s.scale > 0 && s.scale <= 1)) throw Failure{kUsage, "--scale must be in (0, 1]"};
@@ -107,6 +109,14 @@ void add_options(CLI::App& app, Settings& s) {
                                    "merge junctions closer than a stroke width, keep one of doubled strokes, prune shorter spurs and hooks: "
                                    "auto (images), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
+  app.add_option("--curves", s.curves, "fit cubic Bezier curves to the ink, corners kept: auto draws them in SVG, PDF, "
+                                       "PS, EPS and PNG and keeps polylines in the segment text and DXF; on: in every "
+                                       "format (text and DXF flattened, or DXF SPLINEs with --dxf-splines); off: polylines")
+      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
+  app.add_option("--corner-angle", s.corner_angle, "curves: a vertex turning by more degrees is a corner")
+      ->capture_default_str()->group(eng);
+  app.add_option("--curve-tolerance", s.curve_tolerance, "curves: max distance from the ink (averaged along the stroke), input units "
+                                                         "(default 0.5 px for images, half the --tolerance for point sets)")->group(eng);
   app.add_option("--max-width", s.max_width, "give edges a band measure of the optimal width up to W (point sets)")->group(eng);
 
   auto* fe = "Front end";
@@ -139,6 +149,7 @@ void add_options(CLI::App& app, Settings& s) {
   app.add_option("--background", s.background, "page color #rrggbb (default: transparent)")->group(ex);
   app.add_option("--dpi", s.dpi, "input units per inch (1 px = 72/dpi pt)")->capture_default_str()->group(ex);
   app.add_flag("--debug-layer", s.debug_layer, "draw points, ghost edges, kept (green) and filtered (red) edges")->group(ex);
+  app.add_flag("--dxf-splines", s.dxf_splines, "with --curves on, DXF curves as SPLINE entities (default: flattened LWPOLYLINEs)")->group(ex);
   app.add_flag("--dots", s.dots, "draw isolated vertices as dots (area proportional to mass)")->group(ex);
   app.add_option("--min-dot-mass", s.min_dot_mass, "with --dots, leave out lighter isolated vertices")->group(ex);
 
@@ -258,6 +269,9 @@ otvec::VectorizeOptions vectorize_options(const Settings& s) {
   v.max_width = s.max_width > 0 ? s.max_width : 0;
   v.tidy = s.tidy == "on" ? otvec::TidyMode::On : s.tidy == "off" ? otvec::TidyMode::Off : otvec::TidyMode::Auto;
   v.max_points = s.max_points;
+  v.curves = s.curves != "off";
+  v.corner_angle = s.corner_angle;
+  v.curve_tolerance = s.curve_tolerance;
   otvec::ReconstructOptions& eo = v.engine;
   eo.target_vertices = static_cast<size_t>(s.vertices);
   eo.levels = s.levels;
@@ -282,6 +296,8 @@ otvec::ExportOptions export_options(const Settings& s) {
   xo.debug_layer = s.debug_layer;
   xo.draw_isolated = s.dots;
   xo.min_isolated_mass = s.min_dot_mass >= 0 ? s.min_dot_mass : 0;
+  xo.curves = s.curves == "on" ? otvec::CurveUse::On : s.curves == "off" ? otvec::CurveUse::Off : otvec::CurveUse::Auto;
+  xo.dxf_splines = s.dxf_splines;
   return xo;
 }
 

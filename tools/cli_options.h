@@ -36,6 +36,10 @@ struct Settings {
   std::string width_model = "auto";
   double max_width = -1;
   std::string tidy = "auto";
+  std::string curves = "off";
+  double corner_angle = otvec::CurveOptions{}.corner_angle;
+  double curve_tolerance = -1;
+  bool dxf_splines = false;
   // front end
   std::string mode = "gray";
   bool invert = false;

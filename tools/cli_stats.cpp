@@ -1,6 +1,7 @@
 // The statistics of one run, as --stats writes them.
 #include "cli_stats.h"
 
+#include "otvec/curves.h"
 #include "otvec/polylines.h"
 
 namespace otvec_cli {
@@ -19,7 +20,17 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
   j["vertices"] = r.vertices.size();
   j["edges"] = r.edges.size();
   j["isolated_vertices"] = r.isolated.size();
-  j["polylines"] = otvec::chain_polylines(r).size();
+  const std::vector<otvec::Polyline> polylines = otvec::chain_polylines(r);
+  j["polylines"] = polylines.size();
+  size_t polyline_nodes = 0;
+  for (const otvec::Polyline& p : polylines) polyline_nodes += p.vertices.size();
+  j["polyline_nodes"] = polyline_nodes;  // vertices written, a junction once a polyline through it
+  if (!r.curves.empty()) {
+    size_t pieces = 0;
+    for (const otvec::CurvePath& c : r.curves) pieces += c.pieces.size();
+    j["curve_nodes"] = otvec::curve_nodes(r.curves);
+    j["curve_pieces"] = pieces;
+  }
   j["cost"] = r.cost;
   j["normal_cost"] = r.normal_cost;
   j["tangential_cost"] = r.tangential_cost;
@@ -33,6 +44,7 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
                   {"extract", res.stats.seconds_extract},
                   {"reconstruct", v.seconds_reconstruct},
                   {"tidy", v.seconds_tidy},
+                  {"curves", v.seconds_curves},
                   {"export", seconds_export},
                   {"total", seconds_total}};
   j["engine"] = s.engine;

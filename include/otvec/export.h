@@ -33,6 +33,13 @@ struct Page {
 //! points and the result with a margin of 5% of its diagonal. y points down in both.
 Page page_for(const PointSet& input, const Reconstruction& r);
 
+//! Which outputs draw the fitted curves (Reconstruction::curves) instead of the polylines.
+enum class CurveUse {
+  Auto,  //!< SVG, PDF, PS, EPS and PNG; the segment text and DXF keep the polylines
+  On,    //!< every format: the segment text and DXF flattened (or DXF as SPLINEs)
+  Off,   //!< none
+};
+
 //! Line art options.
 struct ExportOptions {
   double stroke_width = 1;        //!< line width in input units (ignored with auto_width)
@@ -44,7 +51,13 @@ struct ExportOptions {
   double min_isolated_mass = 0;   //!< leave out isolated vertices lighter than this
   bool debug_layer = false;       //!< also draw input points, ghost edges, kept (green) and filtered (red) edges
   std::string round_caps = "round"; //!< line cap and join: "round", "butt" or "square"
+  CurveUse curves = CurveUse::Auto; //!< where the fitted curves are drawn (when the result has them)
+  double chord_error = 0.05;      //!< curves written as chords (segment text, DXF): their max distance from the curve, input units
+  bool dxf_splines = false;       //!< curves in DXF as SPLINE entities instead of chords
 };
+
+//! True when `format` is written from the result's curves under these options.
+bool uses_curves(Format format, const ExportOptions& options, const Reconstruction& result);
 
 //! What to write, beside the result.
 struct ExportInput {

@@ -33,6 +33,23 @@ struct Segment {
   Vec2 b;  //!< other end
 };
 
+//! A piece of a curve path, from where the previous piece ended (or the path's start): a cubic
+//! Bezier through two control points, or a straight segment.
+struct CurvePiece {
+  Vec2 c1, c2;           //!< control points (a straight piece: its ends)
+  Vec2 end;              //!< where the piece ends
+  bool straight = false; //!< a straight segment
+  bool corner = false;   //!< the path turns sharply at `end` (no tangent continuity there)
+};
+
+//! One polyline of the reconstruction as curves: the same ends and junctions, in order.
+struct CurvePath {
+  Vec2 start;                      //!< the first vertex
+  std::vector<CurvePiece> pieces;  //!< at least one
+  bool closed = false;             //!< ends where it starts
+  double width = 0;                //!< the polyline's stroke width (polyline_width)
+};
+
 //! One reconstruction: plain data that exporters can use without the engine.
 struct Reconstruction {
   std::vector<Vec2> vertices;          //!< vertex positions (pins excluded)
@@ -47,6 +64,9 @@ struct Reconstruction {
   double total_mass = 0;       //!< mass of the input
   size_t target = 0;           //!< the vertex count this result was asked for (0: tolerance)
   bool complete = true;        //!< false when the run stopped before the vertex count
+  //! The curve stage's fit (curves.h): one path a polyline, in chain_polylines' order; empty when
+  //! not fitted. Written by the exporters that draw curves.
+  std::vector<CurvePath> curves;
 };
 
 } // namespace otvec

@@ -4,6 +4,7 @@
 //! the command line's defaults. The command line, the benchmark and a library user all call it;
 //! writing the result is the exporters' (export.h).
 
+#include "otvec/curves.h"
 #include "otvec/point_set.h"
 #include "otvec/raster.h"
 #include "otvec/reconstruct.h"
@@ -51,6 +52,11 @@ struct VectorizeOptions {
   //! The engine: target, levels, queue, relocation, T0, relevance, seed, threads, progress; its
   //! tolerances and component relevance come from the fields above.
   ReconstructOptions engine;
+  bool curves = false;                //!< fit curves to the result and its levels (curves.h)
+  double corner_angle = CurveOptions{}.corner_angle;  //!< ... cut at vertices turning by more, degrees
+  //! ... within this distance of the ink (or the polylines), input units; < 0: automatic, that is 0.5 px for
+  //! images, and for point sets half the engine's tolerance
+  double curve_tolerance = -1;
   size_t max_points = 0;              //!< point sets: keep a seeded random subset of at most this many (0: all)
   uint64_t max_memory = 0;            //!< refuse inputs needing more bytes (0: default_memory_limit())
   //! The reconstruction to run (empty: otvec's engine, reconstruct()); a baseline can stand in.
@@ -75,6 +81,7 @@ struct VectorizeResult {
   double seconds_load = 0;        //!< reading the input
   double seconds_reconstruct = 0; //!< the engine
   double seconds_tidy = 0;        //!< the clean-up
+  double seconds_curves = 0;      //!< the curve stage
 };
 
 //! True when the file name is that of a text point set (.xy .xym .txt .csv).

@@ -94,6 +94,18 @@ def test_result_parts_are_consistent(tmp_path):
     assert b"ENTITIES" in (tmp_path / "r.dxf").read_bytes()
     assert r.to_bytes("png")[:8] == b"\x89PNG\r\n\x1a\n"
     assert "otvec.Result" in repr(r)
+    # Curves: one path a polyline, from its first vertex to its last, pieces end to end.
+    assert r.curves == []  # (off by default)
+    r = otvec.vectorize(os.path.join(SAMPLES, "la16_net.png"), curves="auto")
+    assert len(r.curves) == len(r.polylines) == len(r.curve_corners)
+    for c, p, k, closed in zip(r.curves, r.polylines, r.curve_corners, r.closed):
+        assert c.shape[1:] == (4, 2) and len(k) == len(c)
+        assert (c[1:, 0] == c[:-1, 3]).all()
+        if closed:
+            assert (c[0, 0] == c[-1, 3]).all()
+        else:
+            assert (c[0, 0] == p[0]).all() and (c[-1, 3] == p[-1]).all()
+    assert "C " in r.to_svg() or all(all(k) for k in r.curve_corners)
 
 
 def test_errors_are_the_clis_messages(cli, tmp_path):

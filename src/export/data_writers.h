@@ -7,11 +7,12 @@
 
 namespace otvec::detail {
 
-// `x1 y1 x2 y2` a line, one line per kept edge.
-void write_segments(std::ostream& out, const Reconstruction& r);
-// Vertices, edges with their costs, isolated vertices, polylines and totals.
+// `x1 y1 x2 y2` a line, one line per kept edge, or (curves) per chord of the flattened curves.
+void write_segments(std::ostream& out, const Reconstruction& r, bool curves, double chord_error);
+// Vertices, edges with their costs, isolated vertices, polylines, curves (when fitted) and totals.
 void write_json(std::ostream& out, const ExportInput& in);
-// One LWPOLYLINE entity per polyline (y flipped for images, so that drawings stand upright).
-void write_dxf(std::ostream& out, const ExportInput& in);
+// One LWPOLYLINE entity per polyline (y flipped for images, so that drawings stand upright), or
+// per curve path, flattened, or one SPLINE per curve path.
+void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const ExportOptions& options);
 
 } // namespace otvec::detail

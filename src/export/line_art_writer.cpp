@@ -3,6 +3,7 @@
 #include "otvec/atomic_file.h"
 #include "otvec/errors.h"
 #include "otvec/export.h"
+#include "otvec/curves.h"
 #include "otvec/polylines.h"
 
 #include <cairo-pdf.h>
@@ -66,6 +67,7 @@ public:
   virtual void background(const Rgb& c) = 0;
   virtual void move_to(double x, double y) = 0;
   virtual void line_to(double x, double y) = 0;
+  virtual void curve_to(double x1, double y1, double x2, double y2, double x3, double y3) = 0;
   virtual void close() = 0;
   // Strokes the path built since the last stroke.
   virtual void stroke(const Rgb& c, double width, double alpha = 1) = 0;
@@ -90,6 +92,9 @@ public:
   }
   void move_to(double x, double y) override { cairo_move_to(cr_, x, y); }
   void line_to(double x, double y) override { cairo_line_to(cr_, x, y); }
+  void curve_to(double x1, double y1, double x2, double y2, double x3, double y3) override {
+    cairo_curve_to(cr_, x1, y1, x2, y2, x3, y3);
+  }
   void close() override { cairo_close_path(cr_); }
   void stroke(const Rgb& c, double width, double alpha) override {
     cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
@@ -127,6 +132,9 @@ public:
   }
   void move_to(double x, double y) override { d_ << (d_.tellp() > 0 ? " M " : "M ") << x << ' ' << y; }
   void line_to(double x, double y) override { d_ << " L " << x << ' ' << y; }
+  void curve_to(double x1, double y1, double x2, double y2, double x3, double y3) override {
+    d_ << " C " << x1 << ' ' << y1 << ' ' << x2 << ' ' << y2 << ' ' << x3 << ' ' << y3;
+  }
   void close() override { d_ << " Z"; }
   void stroke(const Rgb& c, double width, double alpha) override {
     const std::string d = d_.str();
@@ -186,13 +194,38 @@ void draw_debug(Painter& p, const View& v, const ExportInput& in) {
   p.stroke({0.1, 0.65, 0.2}, 1.2 * v.scale);
 }
 
+// One curve path, moved to its start (closed: the last piece ends at the start, then Z).
+void draw_curve(Painter& p, const View& v, const CurvePath& c) {
+  double x, y, x1, y1, x2, y2;
+  v.to_page(c.start.x, c.start.y, x, y);
+  p.move_to(x, y);
+  for (const CurvePiece& q : c.pieces) {
+    v.to_page(q.end.x, q.end.y, x, y);
+    if (q.straight) {
+      p.line_to(x, y);
+      continue;
+    }
+    v.to_page(q.c1.x, q.c1.y, x1, y1);
+    v.to_page(q.c2.x, q.c2.y, x2, y2);
+    p.curve_to(x1, y1, x2, y2, x, y);
+  }
+  if (c.closed) p.close();
+}
+
 // Draws the whole page.
-void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque_page) {
+void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque_page, bool curves) {
   const Reconstruction& r = in.result;
   if (!opt.background.empty() || opaque_page) p.background(opt.background.empty() ? Rgb{1, 1, 1} : parse_color(opt.background));
   if (opt.debug_layer) draw_debug(p, v, in);
   const Rgb ink = opt.debug_layer ? Rgb{0.1, 0.65, 0.2} : parse_color(opt.color);
-  if (!opt.debug_layer) {
+  if (!opt.debug_layer && curves) {
+    for (const CurvePath& c : r.curves) {
+      double w = opt.auto_width ? c.width : opt.stroke_width;
+      if (!(w > 0)) w = 1.0;
+      draw_curve(p, v, c);
+      p.stroke(ink, w * v.scale);
+    }
+  } else if (!opt.debug_layer) {
     for (const Polyline& pl : chain_polylines(r)) {
       double w = opt.auto_width ? polyline_width(r, pl) : opt.stroke_width;
       if (!(w > 0)) w = 1.0;
@@ -226,11 +259,12 @@ void check(cairo_status_t s, const char* what) {
 }
 
 // Draws the page onto a cairo surface; on an exception the surface is destroyed and it rethrows.
-cairo_status_t paint(cairo_surface_t* s, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque) {
+cairo_status_t paint(cairo_surface_t* s, const View& v, const ExportInput& in, const ExportOptions& opt, bool opaque,
+                     bool curves) {
   cairo_t* cr = cairo_create(s);
   try {
     CairoPainter painter(cr, opt.round_caps);
-    draw(painter, v, in, opt, opaque);
+    draw(painter, v, in, opt, opaque, curves);
   } catch (...) {
     cairo_destroy(cr);
     cairo_surface_destroy(s);
@@ -261,7 +295,7 @@ std::string vector_bytes(Format f, const ExportInput& in, const ExportOptions& o
     default: throw std::logic_error("not a vector format");
   }
   check(cairo_surface_status(s), "cannot create the page");
-  cairo_status_t st = paint(s, v, in, opt, false);
+  cairo_status_t st = paint(s, v, in, opt, false, uses_curves(f, opt, in.result));
   cairo_surface_finish(s);
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(s);
   cairo_surface_destroy(s);
@@ -275,7 +309,7 @@ std::string png_bytes(const ExportInput& in, const ExportOptions& opt) {
   cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
   check(cairo_surface_status(s), "cannot create the image");
   std::string bytes;
-  cairo_status_t st = paint(s, v, in, opt, true);
+  cairo_status_t st = paint(s, v, in, opt, true, uses_curves(Format::Png, opt, in.result));
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png_stream(s, append, &bytes);
   cairo_surface_destroy(s);
   check(st, "cannot make the PNG");
@@ -284,11 +318,17 @@ std::string png_bytes(const ExportInput& in, const ExportOptions& opt) {
 
 } // namespace
 
+bool uses_curves(Format f, const ExportOptions& opt, const Reconstruction& r) {
+  if (r.curves.empty() || opt.curves == CurveUse::Off) return false;
+  if (opt.curves == CurveUse::On) return true;
+  return f == Format::Svg || f == Format::Pdf || f == Format::Ps || f == Format::Eps || f == Format::Png;
+}
+
 void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& opt) {
   check_caps(opt.round_caps);
   const View v = make_view(in, opt);
   SvgPainter painter(out, v.w_pt(), v.h_pt(), opt.round_caps);
-  draw(painter, v, in, opt, false);
+  draw(painter, v, in, opt, false, uses_curves(Format::Svg, opt, in.result));
   painter.finish();
   if (!out) throw IoError("cannot write SVG: write error");
 }
@@ -304,9 +344,9 @@ std::string result_bytes(Format format, const ExportInput& in, const ExportOptio
   std::ostringstream out;
   switch (format) {
     case Format::Svg: write_svg(out, in, opt); break;
-    case Format::Txt: detail::write_segments(out, in.result); break;
+    case Format::Txt: detail::write_segments(out, in.result, uses_curves(format, opt, in.result), opt.chord_error); break;
     case Format::Json: detail::write_json(out, in); break;
-    case Format::Dxf: detail::write_dxf(out, in); break;
+    case Format::Dxf: detail::write_dxf(out, in, uses_curves(format, opt, in.result), opt); break;
     default: break;
   }
   return std::move(out).str();
@@ -315,6 +355,7 @@ std::string result_bytes(Format format, const ExportInput& in, const ExportOptio
 void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& opt) {
   // Check the options before touching the file system.
   make_view(in, opt);
+  if (!(opt.chord_error > 0 && std::isfinite(opt.chord_error))) throw InvalidInput("the chord error must be a number > 0");
   check_caps(opt.round_caps);
   if (!opt.background.empty()) parse_color(opt.background);
   parse_color(opt.color);

@@ -29,6 +29,9 @@ constexpr double kImageComponentRelevance = 50, kSpeckledComponentRelevance = 20
 constexpr double kPointSetTolerance = 0.004;
 // Without a tolerance given, the tangential one is this many times the normal one.
 constexpr double kTangentialPerNormal = 3;
+// Curves keep within this distance of the polylines: on images in pixels, on point sets as a
+// share of the engine's tolerance.
+constexpr double kImageCurveTolerance = 0.5, kCurvePerTolerance = 0.5;
 
 void say(const VectorizeOptions& o, const std::string& what) {
   if (o.stage) o.stage(what);
@@ -94,7 +97,19 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
     out.tidy = tidy(out.reconstruction.result, to, ink, on_ink, darkness);
     for (auto& level : out.reconstruction.levels) tidy(level, to, ink, on_ink, darkness);
   }
-  out.seconds_tidy = seconds_between(reconstructed, Clock::now());
+  const auto tidied = Clock::now();
+  out.seconds_tidy = seconds_between(reconstructed, tidied);
+  if (opt.curves) {
+    CurveOptions co;
+    co.corner_angle = opt.corner_angle;
+    const double engine_tolerance = eo.tolerance > 0 ? eo.tolerance : kPointSetTolerance * diag;
+    co.tolerance = opt.curve_tolerance >= 0 ? opt.curve_tolerance
+                   : out.image                ? kImageCurveTolerance
+                                              : kCurvePerTolerance * engine_tolerance;
+    fit_curves(out.reconstruction.result, co, points);
+    for (auto& level : out.reconstruction.levels) fit_curves(level, co, points);
+  }
+  out.seconds_curves = seconds_between(tidied, Clock::now());
   return out;
 }
 
