@@ -46,18 +46,21 @@ def main():
         out = os.path.join(work, "church.svg")
         t_cli, _ = best(lambda: subprocess.run([a.otvec, church, "-o", out, "-q"], check=True), a.reps)
 
-        def module():
+        overheads, times = [], []
+        for _ in range(a.reps):
+            t = time.perf_counter()
             r = otvec.vectorize(church)
-            return r, r.to_svg()
-
-        t_mod, (r, svg) = best(module, a.reps)
-        s = r.stats["seconds"]
-        stages = s["load"] + s["reconstruct"] + s["tidy"]
+            svg = r.to_svg()
+            times.append(time.perf_counter() - t)
+            s = r.stats["seconds"]
+            overheads.append(times[-1] - (s["load"] + s["reconstruct"] + s["tidy"] + s["curves"]))
+        overheads.sort()
+        overhead = overheads[len(overheads) // 2]
         same = svg == open(out).read()
-        print("la02_church: command line %.3f s, module %.3f s (pipeline stages %.3f s), same SVG: %s"
-              % (t_cli, t_mod, stages, same))
-        print("  module overhead (outside the stages): %.4f s = %.1f%% of the command line's time"
-              % (t_mod - stages, 100 * (t_mod - stages) / t_cli))
+        print("la02_church: command line %.3f s, module %.3f s (best of %d each), same SVG: %s"
+              % (t_cli, min(times), a.reps, same))
+        print("  module overhead (a call's time outside the pipeline's stages, median): %.4f s = %.2f%% of the "
+              "command line's time" % (overhead, 100 * overhead / t_cli))
 
         pages = os.path.join(work, "pages")
         os.makedirs(pages)
