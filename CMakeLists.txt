@@ -79,7 +79,6 @@ add_library(otvec
   src/export/data_writers.cpp
   src/tidy/tidy.cpp
   src/tidy/graph.cpp
-  src/tidy/hooks.cpp
   src/tidy/snap.cpp
   src/tidy/bridge.cpp
   src/tidy/crossings.cpp

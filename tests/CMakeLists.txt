@@ -29,7 +29,7 @@ otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 
 otvec_test(compare_test otvec::eval)
 otvec_test(tidy_test)  # the whole stage, and one file per pass (src/tidy/)
-target_sources(tidy_test PRIVATE tidy_hooks_test.cpp tidy_snap_test.cpp tidy_bridge_test.cpp tidy_crossings_test.cpp
+target_sources(tidy_test PRIVATE tidy_snap_test.cpp tidy_bridge_test.cpp tidy_crossings_test.cpp
                tidy_merge_test.cpp tidy_undouble_test.cpp tidy_spurs_test.cpp tidy_forks_test.cpp
                tidy_straighten_test.cpp tidy_specks_test.cpp tidy_curves_test.cpp)
 

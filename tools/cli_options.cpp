@@ -106,7 +106,7 @@ void add_options(CLI::App& app, Settings& s) {
                                                  "edges a measure as wide as their ink; none is the thesis's model")
       ->check(CLI::IsMember({"auto", "band", "none"}))->capture_default_str()->group(eng);
   app.add_option("--tidy", s.tidy, "join ends that stop short of a stroke or of each other and paths that touch, "
-                                   "merge junctions closer than a stroke width, keep one of doubled strokes, prune shorter spurs and hooks: "
+                                   "merge junctions closer than a stroke width, keep one of doubled strokes, prune shorter spurs: "
                                    "auto (images), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
   app.add_option("--curves", s.curves, "fit cubic Bezier curves to the ink, corners kept: auto draws them in SVG, PDF, "

@@ -1,7 +1,7 @@
 #pragma once
 //! \file tidy.h
-//! Structure clean-up of a reconstruction's graph, at the scale of its strokes: hooks at ends
-//! go, dangling ends that stop short of a stroke join it (T- and X-junctions; given the ink's
+//! Structure clean-up of a reconstruction's graph, at the scale of its strokes: dangling ends
+//! that stop short of a stroke join it (T- and X-junctions; given the ink's
 //! darkness, a lighter line, hatching, only where it goes on across it), ends across a gap
 //! in the ink join each other, paths that pass over each other's ink join there, junctions
 //! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
@@ -21,7 +21,6 @@ struct TidyOptions {
   double snap = 1.0;       //!< a dangling end joins an edge this far ahead of it (0: off)
   double snap_ink = 4.0;   //!< ... or this far, given where the ink lies, when the join runs over ink all the way (a stroke stopping short inside a junction's blob)
   double snap_ink_max = 30; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
-  double hook = 1.5;       //!< a dangling end's last edge this short that turns back by over 60 degrees goes (0: off)
   double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, or (given the ink) the two ends of one long chain running the same way over ink between them, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
   double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off, and so is the removal of small loops and faint rungs)
@@ -53,7 +52,6 @@ struct TidyOptions {
 struct TidyStats {
   size_t snapped = 0;  //!< dangling ends joined to an edge
   size_t light = 0;    //!< ends of light lines (hatching) left at the darker stroke they stop at
-  size_t hooks = 0;    //!< hooked end edges removed
   size_t bridged = 0;  //!< pairs of dangling ends joined across a gap
   size_t undoubled = 0; //!< doubled chains removed
   size_t strays = 0;   //!< separate paths removed that doubled a longer stroke

@@ -21,10 +21,9 @@ struct Pass {
   void (*run)(Run&);
 };
 
-// The order matters: ends first (hooks off, strays out, then joins), then junctions, doubles
+// The order matters: ends first (strays out, then joins), then junctions, doubles
 // and spurs, then the shape of the chains, specks last; curves on what is left.
 constexpr Pass kPasses[] = {
-    {"hooks", [](const TidyOptions& o) { return o.hook > 0; }, [](Run& r) { r.stats.hooks = r.g.trim_hooks(); }},
     {"strays", [](const TidyOptions& o) { return o.undouble > 0; }, [](Run& r) { r.stats.strays = r.g.drop_strays(); }},
     {"snap", [](const TidyOptions& o) { return o.snap > 0; },
      [](Run& r) {

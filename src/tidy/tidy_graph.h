@@ -86,7 +86,6 @@ public:
   size_t light_ends() const { return static_cast<size_t>(std::count(light_end_.begin(), light_end_.end(), 1)); }
   size_t bridge_ends();
   size_t join_crossings();
-  size_t trim_hooks();
   bool another_end_near(int v, double reach) const;
   size_t undouble();
   size_t drop_strays();
