@@ -70,6 +70,7 @@ add_library(otvec
   src/raster/image_file.cpp
   src/raster/page_distance.cpp
   src/export/polylines.cpp
+  src/curves/curve_crossings.cpp
   src/curves/fit_curves.cpp
   src/curves/ink_along.cpp
   src/curves/flatten_curve.cpp

@@ -1,5 +1,6 @@
 // The curve stage: shapes drawn with OpenCV come back as few pieces close to the drawing, corners
 // stay corners, straight lines stay single segments, and the pieces meet smoothly elsewhere.
+#include "helpers.h"
 #include "otvec/curves.h"
 #include "otvec/export.h"
 #include "otvec/polylines.h"
@@ -190,6 +191,37 @@ TEST(Curves, FitPolylineDirectly) {
     }
     EXPECT_LT(best, CurveOptions{}.tolerance) << v.x << "," << v.y;
   }
+}
+
+// The clean-up leaves no two edges crossing; the curves keep it so (checked with CGAL's exact
+// intersections on the curves' chords), on noisy drawings of crossing strokes and loops.
+TEST(Curves, CurvesDoNotCross) {
+  size_t paths = 0;
+  for (int seed = 1; seed <= 12; ++seed) {
+    cv::Mat img(240, 240, CV_8U, cv::Scalar(235));
+    cv::RNG rng(seed);
+    for (int i = 0; i < 8; ++i)
+      cv::line(img, {rng.uniform(10, 230), rng.uniform(10, 230)}, {rng.uniform(10, 230), rng.uniform(10, 230)},
+               cv::Scalar(20), rng.uniform(2, 5), cv::LINE_AA);
+    cv::circle(img, {120, 120}, rng.uniform(20, 80), cv::Scalar(30), 3, cv::LINE_AA);
+    cv::Mat noise(img.size(), CV_8S);
+    cv::randn(noise, 0, 40);
+    cv::add(img, noise, img, cv::noArray(), CV_8U);
+    const Reconstruction& r = run_on(img).reconstruction.result;
+    Reconstruction chords;
+    for (const CurvePath& c : r.curves) {
+      const std::vector<Vec2> p = flatten_curve(c, 0.1);
+      for (size_t i = 1; i < p.size(); ++i) {
+        chords.vertices.push_back(p[i - 1]);
+        chords.vertices.push_back(p[i]);
+        const int n = static_cast<int>(chords.vertices.size());
+        chords.edges.push_back({n - 2, n - 1, 1, 0, 0, 0, 1});
+      }
+    }
+    paths += r.curves.size();
+    EXPECT_FALSE(test::has_crossing_edges(chords)) << "seed " << seed;
+  }
+  EXPECT_GT(paths, 20u);
 }
 
 TEST(Curves, ExportersDrawTheCurvesWhereAsked) {

@@ -5,6 +5,7 @@
 // so the pieces meet with tangent continuity inside a run.
 #include "otvec/curves.h"
 
+#include "curves/curve_crossings.h"
 #include "curves/ink_along.h"
 #include "otvec/polylines.h"
 
@@ -51,6 +52,9 @@ constexpr double kEndSlack = 3;
 // far, input units); the tolerance is at least this many times it.
 constexpr size_t kNoiseSamples = 4;
 constexpr double kNoiseMargin = 2, kNoiseTolerance = 3;
+// Crossings are looked for on chords this close to the curves, this many times at most.
+constexpr double kCrossingChord = 0.1;
+constexpr int kCrossingRounds = 4;
 
 struct Cubic {
   Vec2 p0, p1, p2, p3;
@@ -532,6 +536,32 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
     CurvePath path = fit_polyline(std::move(v), p.closed, o, ink.empty() ? nullptr : &along[k], width);
     path.width = width;
     r.curves.push_back(std::move(path));
+  }
+  // Curves that cross (one another, or themselves) go back to their polylines, which do not;
+  // until none crosses (a polyline given back may cross a third path's curve).
+  for (int round = 0; round < kCrossingRounds; ++round) {
+    const std::vector<char> crossing = detail::crossing_paths(r.curves, kCrossingChord);
+    bool any = false;
+    for (size_t k = 0; k < polylines.size(); ++k) {
+      if (!crossing[k]) continue;
+      CurvePath& c = r.curves[k];
+      const Polyline& p = polylines[k];
+      const bool was_polyline = std::all_of(c.pieces.begin(), c.pieces.end(), [](const CurvePiece& q) { return q.straight; }) &&
+                                c.pieces.size() == p.edges.size();
+      if (was_polyline) continue;
+      any = true;
+      c.start = r.vertices[static_cast<size_t>(p.vertices[0])];
+      c.pieces.clear();
+      for (size_t i = 1; i <= p.edges.size(); ++i) {
+        CurvePiece q;
+        q.c1 = i == 1 ? c.start : c.pieces.back().end;
+        q.end = q.c2 = r.vertices[static_cast<size_t>(p.vertices[i % p.vertices.size()])];
+        q.straight = true;
+        q.corner = true;
+        c.pieces.push_back(q);
+      }
+    }
+    if (!any) break;
   }
 }
 
