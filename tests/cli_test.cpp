@@ -346,3 +346,54 @@ TEST(Cli, SpeckledPagesGetATighterTolerance) {
     EXPECT_EQ(j["options"]["tolerance"].get<double>(), tol) << path << " speck fraction " << j["speck_fraction"];
   }
 }
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// What an image is comes from its bytes, not its name: from a pipe, or named like a point set.
+TEST(Cli, ImagesAreKnownByTheirBytes) {
+  TempDir dir;
+  const std::string img = drawing(dir);
+  ASSERT_EQ(run(img + " -q -o " + dir.path("file.svg")).code, 0);
+  const Outcome piped = run("- -q -o " + dir.path("pipe.svg") + " < " + img);
+  ASSERT_EQ(piped.code, 0) << piped.out;
+  EXPECT_EQ(slurp(dir.path("pipe.svg")), slurp(dir.path("file.svg")));
+  fs::copy_file(img, dir.path("drawing.txt"));
+  const Outcome named = run(dir.path("drawing.txt") + " -q -o " + dir.path("named.svg"));
+  ASSERT_EQ(named.code, 0) << named.out;
+  EXPECT_EQ(slurp(dir.path("named.svg")), slurp(dir.path("file.svg")));
+  // A point set from a pipe still reads as one.
+  const Outcome points = run("- -q -o " + dir.path("points.json") + " < " + point_set(dir));
+  ASSERT_EQ(points.code, 0) << points.out;
+  EXPECT_GT(nlohmann::json::parse(std::ifstream(dir.path("points.json")))["edges"].size(), 0u);
+}
+
+TEST(Cli, OutputFolderIsMadeAndStemsMustDiffer) {
+  TempDir dir;
+  const std::string img = drawing(dir);
+  const Outcome made = run(img + " -q -O " + dir.path("a/b/c"));
+  ASSERT_EQ(made.code, 0) << made.out;
+  EXPECT_TRUE(fs::exists(dir.path("a/b/c/drawing.svg")));
+  fs::create_directory(dir.path("other"));
+  const std::string twin = drawing(dir, "other/drawing.png");
+  const Outcome same_stem = run(img + " " + twin + " -q -O " + dir.path("out"));
+  EXPECT_EQ(same_stem.code, 1);
+  EXPECT_NE(same_stem.out.find("would both write"), std::string::npos) << same_stem.out;
+  EXPECT_FALSE(fs::exists(dir.path("out")));  // refused before any work
+  std::ofstream(dir.path("plain")) << "x";
+  EXPECT_EQ(run(img + " -q -O " + dir.path("plain")).code, 3);
+}
+
+TEST(Cli, AMisspelledOptionGetsASuggestion) {
+  TempDir dir;
+  const Outcome r = run(drawing(dir) + " --tolerence 2");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("did you mean --tolerance?"), std::string::npos) << r.out;
+  EXPECT_EQ(run(drawing(dir) + " --zzzzzzzzzz").out.find("did you mean"), std::string::npos);
+}
+
+} // namespace

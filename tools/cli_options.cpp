@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <filesystem>
 #include <ostream>
 #include <sstream>
@@ -74,6 +76,39 @@ void check_values(const CLI::App& app, const Settings& s) {
   if (!s.crop.empty()) parse_crop(s.crop);
   otvec::RasterOptions probe;
   set_polarity_and_threshold(false, false, s.threshold, probe);
+}
+
+// Edits (insertions, deletions, substitutions) from a to b.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean --tolerance?" for the first argument that is no option's name but nearly one.
+std::string suggestion(int argc, const char* const* argv) {
+  const std::vector<std::string> names = option_names(false);
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.size() < 3 || a.compare(0, 2, "--") != 0) continue;
+    a = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+    if (std::find(names.begin(), names.end(), a) != names.end()) continue;
+    std::string best;
+    size_t best_d = 3;  // at most two edits away
+    for (const std::string& n : names)
+      if (const size_t d = edit_distance(a, n); d < best_d) best_d = d, best = n;
+    if (!best.empty()) return "; did you mean --" + best + "?";
+  }
+  return "";
 }
 
 // The options, each bound to its field of `s`: the command line's and the Python module's.
@@ -166,7 +201,7 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
   Settings& s = command.settings;
   CLI::App app{"otvec " OTVEC_VERSION ": vectorize line art and point sets by optimal-transport reconstruction.\n"
                "INPUT is an image (PNG, JPEG, TIFF, BMP, PGM/PPM, WebP) or a point set (.xy .xym .txt .csv:\n"
-               "'x y [mass]' a line; '-' reads one from standard input).\n"
+               "'x y [mass]' a line); '-' reads either from standard input.\n"
                "otvec compare IMAGE RESULT.svg... scores vector results against an image (otvec compare --help).",
                "otvec"};
   app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
@@ -179,7 +214,7 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError& e) {
-    err << "otvec: " << printable(e.what(), 300) << "\n(see otvec --help)\n";
+    err << "otvec: " << printable(e.what(), 300) << suggestion(argc, argv) << "\n(see otvec --help)\n";
     return kUsage;
   }
   try {
@@ -205,8 +240,10 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
         if (l == 0) throw Failure{kUsage, "--levels: counts must be > 0"};
     if (!s.out_dir.empty()) {
       std::error_code ec;
-      if (!fs::is_directory(s.out_dir, ec)) throw Failure{kOutput, "-O '" + printable(s.out_dir, 200) + "': no such folder"};
+      if (fs::exists(s.out_dir, ec) && !fs::is_directory(s.out_dir, ec))
+        throw Failure{kOutput, "-O '" + printable(s.out_dir, 200) + "': a file has that name, not a folder"};
     }
+    std::map<std::string, std::string> writer;  // each output file, and the input that writes it
     for (const std::string& in : s.inputs) {
       Job job{in, {}};
       if (!s.out_dir.empty()) {
@@ -231,6 +268,14 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
         std::error_code ec;
         if (path != "-" && in != "-" && fs::equivalent(in, path, ec))
           throw Failure{kUsage, "the output '" + path + "' is the input '" + in + "': name another with -o or -O"};
+      }
+      // Two inputs of one stem in -O would write the same files, the second over the first.
+      for (const auto& [path, format] : job.outputs) {
+        if (path == "-") continue;
+        auto [it, fresh] = writer.emplace(fs::path(path).lexically_normal().string(), in);
+        if (!fresh && it->second != in)
+          throw Failure{kUsage, "'" + printable(it->second, 200) + "' and '" + printable(in, 200) + "' would both write '" +
+                                    printable(path, 200) + "': rename one, or run them apart"};
       }
       command.jobs.push_back(job);
     }

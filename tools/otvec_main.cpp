@@ -4,6 +4,7 @@
 // Exit codes: 0 success, 1 usage error, 2 bad input, 3 output failure.
 #include "cli_options.h"
 #include "cli_stats.h"
+#include "stdin_input.h"
 #include "compare_command.h"
 #include "otvec/cgal_baseline.h"
 #include "otvec/errors.h"
@@ -93,11 +94,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   otvec::VectorizeResult v;
   try {
     if (job.input == "-") {
-      const auto start = Clock::now();
-      otvec::PointSet points = otvec::read_point_set(std::cin, "stdin", s.max_points, s.seed);
-      const double load = std::chrono::duration<double>(Clock::now() - start).count();
-      v = otvec::vectorize_points(std::move(points), vo, "stdin");
-      v.seconds_load = load;
+      v = vectorize_stdin(s, vo);
     } else {
       v = otvec::vectorize_file(job.input, vo);
     }
@@ -157,6 +154,15 @@ int main(int argc, char** argv) {
   if (const int code = parse_command_line(argc, argv, command, std::cout, std::cerr); code >= 0) return code;
   Settings& s = command.settings;
   const std::vector<Job>& jobs = command.jobs;
+  if (!s.out_dir.empty()) {  // -O DIR is made when missing, as mkdir -p
+    std::error_code ec;
+    fs::create_directories(s.out_dir, ec);
+    if (!fs::is_directory(s.out_dir)) {
+      std::cerr << "otvec: -O '" << printable(s.out_dir, 200) << "': cannot make the folder"
+                << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
+      return kOutput;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -166,9 +172,19 @@ int main(int argc, char** argv) {
   const bool tty = isatty(2) && !s.quiet;
   std::vector<nlohmann::ordered_json> stats(jobs.size());
   std::vector<int> codes(jobs.size(), kOk);
-  std::atomic<size_t> next{0};
+  std::atomic<size_t> next{0}, finished{0};
   auto worker = [&]() {
     for (size_t i; (i = next++) < jobs.size();) {
+      // With several inputs at once, a line as each ends (one at a time: its own progress bar).
+      struct Report {
+        bool on;
+        size_t total;
+        std::atomic<size_t>& finished;
+        const std::string& input;
+        ~Report() {
+          if (on) say("otvec: [" + std::to_string(++finished) + "/" + std::to_string(total) + "] " + printable(input) + "\n");
+        }
+      } report{tty && workers > 1, jobs.size(), finished, jobs[i].input};
       try {
         stats[i] = run_one(s, jobs[i], tty && workers == 1);
       } catch (const Failure& f) {

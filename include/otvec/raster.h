@@ -94,6 +94,12 @@ struct PixelView {
 //! \throw InvalidInput for a bad shape, depth or option, or no ink above the threshold
 RasterPoints pixel_points(const PixelView& pixels, const std::string& name, const RasterOptions& options);
 
+//! True when the bytes begin as an image of a format read here does (its magic number).
+bool starts_as_image(const std::vector<uint8_t>& head);
+
+//! True when the file's first bytes are an image's, whatever its name (false: unreadable).
+bool file_starts_as_image(const std::string& path);
+
 //! True when the file name looks like an image OpenCV can read (by extension).
 bool looks_like_image(const std::string& path);
 

@@ -87,7 +87,8 @@ struct VectorizeResult {
 //! True when the file name is that of a text point set (.xy .xym .txt .csv).
 bool looks_like_point_set(const std::string& path);
 
-//! \brief Runs the pipeline on a file: a text point set by its name, else an image.
+//! \brief Runs the pipeline on a file: a text point set by its name (unless its first bytes are
+//! an image's), else an image.
 //! \throw IoError for a file that cannot be read; InvalidInput for bad content or options, or an
 //!        input over the memory limit (the message says which option raises it)
 VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& options);
@@ -95,6 +96,10 @@ VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& 
 //! \brief Runs the pipeline on pixels in memory (a numpy array, a frame); `name` is used in
 //! messages. The pixels of an image file give what vectorize_file gives on the file.
 VectorizeResult vectorize_pixels(const PixelView& pixels, const VectorizeOptions& options, const std::string& name);
+
+//! \brief Runs the pipeline on the bytes of an encoded image (read from a pipe); `name` is used in messages.
+VectorizeResult vectorize_image_bytes(const std::vector<uint8_t>& bytes, const VectorizeOptions& options,
+                                      const std::string& name);
 
 //! \brief Runs the pipeline on an image already decoded into points (read_image_points).
 VectorizeResult vectorize_raster(RasterPoints points, const VectorizeOptions& options, const std::string& name);

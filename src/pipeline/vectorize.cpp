@@ -155,7 +155,7 @@ bool looks_like_point_set(const std::string& path) {
 
 VectorizeResult vectorize_file(const std::string& path, const VectorizeOptions& opt) {
   const auto start = Clock::now();
-  if (looks_like_point_set(path)) {
+  if (looks_like_point_set(path) && !file_starts_as_image(path)) {
     VectorizeResult out;
     out.input = read_point_set_file(path, opt.max_points, opt.engine.seed);
     return run(std::move(out), {}, opt, path, start);
@@ -170,6 +170,14 @@ VectorizeResult vectorize_pixels(const PixelView& pixels, const VectorizeOptions
   const auto start = Clock::now();
   say(opt, "reading image");
   RasterPoints rp = pixel_points(pixels, name, raster_for(opt));
+  InkMask mask = std::move(rp.mask);
+  return run(from_raster(std::move(rp)), std::move(mask), opt, name, start);
+}
+
+VectorizeResult vectorize_image_bytes(const std::vector<uint8_t>& bytes, const VectorizeOptions& opt, const std::string& name) {
+  const auto start = Clock::now();
+  say(opt, "reading image");
+  RasterPoints rp = decode_image_points(bytes, name, raster_for(opt));
   InkMask mask = std::move(rp.mask);
   return run(from_raster(std::move(rp)), std::move(mask), opt, name, start);
 }

@@ -2,6 +2,7 @@
 #include "image_header.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
@@ -228,6 +229,24 @@ bool jpeg2000(const Bytes& b, uint64_t& w, uint64_t& h) {
 }
 
 } // namespace
+
+bool has_image_signature(const Bytes& b) {
+  auto starts = [&](std::initializer_list<int> magic) {
+    if (b.size() < magic.size()) return false;
+    size_t i = 0;
+    for (int m : magic)
+      if (m >= 0 && b[i++] != m) return false;
+      else if (m < 0) ++i;
+    return true;
+  };
+  const bool pnm = b.size() >= 3 && b[0] == 'P' && ((b[1] >= '1' && b[1] <= '7') || b[1] == 'F' || b[1] == 'f') &&
+                   (b[2] == ' ' || b[2] == '\t' || b[2] == '\n' || b[2] == '\r');
+  return pnm || starts({0x89, 'P', 'N', 'G'}) || starts({0xFF, 0xD8, 0xFF}) || starts({'B', 'M'}) ||
+         starts({'I', 'I', 42, 0}) || starts({'M', 'M', 0, 42}) || starts({'R', 'I', 'F', 'F', -1, -1, -1, -1, 'W', 'E', 'B', 'P'}) ||
+         starts({0x59, 0xA6, 0x6A, 0x95}) || starts({'#', '?', 'R', 'A', 'D', 'I', 'A', 'N', 'C', 'E'}) ||
+         starts({'#', '?', 'R', 'G', 'B', 'E'}) || starts({0x76, 0x2F, 0x31, 0x01}) ||
+         starts({0, 0, 0, 0x0C, 'j', 'P', ' ', ' '}) || starts({0xFF, 0x4F, 0xFF, 0x51});
+}
 
 bool image_header_size(const Bytes& b, uint64_t& w, uint64_t& h) {
   return png(b, w, h) || bmp(b, w, h) || jpeg(b, w, h) || tiff(b, w, h) || webp(b, w, h) || pnm(b, w, h) ||

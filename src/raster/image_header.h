@@ -11,4 +11,8 @@ namespace otvec {
 //! header is cut short before the size.
 bool image_header_size(const std::vector<uint8_t>& bytes, uint64_t& width, uint64_t& height);
 
+//! True when the bytes begin as one of those formats does (its magic number): an image, whatever
+//! the file is named.
+bool has_image_signature(const std::vector<uint8_t>& head);
+
 } // namespace otvec

@@ -276,6 +276,16 @@ bool looks_like_image(const std::string& path) {
   return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return ext == k; });
 }
 
+bool starts_as_image(const std::vector<uint8_t>& head) { return has_image_signature(head); }
+
+bool file_starts_as_image(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> head(16, 0);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(std::max<std::streamsize>(0, in.gcount())));
+  return has_image_signature(head);
+}
+
 RasterPoints read_image_points(const std::string& path, const RasterOptions& options) {
   const uint64_t limit = options.max_memory > 0 ? options.max_memory : default_memory_limit();
   return decode_image_points(detail::read_image_file(path, limit), path, options);
