@@ -264,6 +264,13 @@ Result vectorize_path(const std::string& path, const py::dict& kwargs) {
                       [&](const otvec::VectorizeOptions& vo) { return otvec::vectorize_file(path, vo); });
 }
 
+Result vectorize_encoded(const py::bytes& data, const std::string& name, const py::dict& kwargs) {
+  const std::vector<std::string> args = to_arguments(kwargs, "vectorize");
+  const std::string_view view = data;
+  const std::vector<uint8_t> bytes(view.begin(), view.end());
+  return run_pipeline(args, name, [&](const otvec::VectorizeOptions& vo) { return otvec::vectorize_image_bytes(bytes, vo, name); });
+}
+
 Result vectorize_array(const py::array& image, const std::string& name, const py::dict& kwargs) {
   const std::vector<std::string> args = to_arguments(kwargs, "vectorize");
   int bits = 0;
@@ -337,6 +344,7 @@ PYBIND11_MODULE(_otvec, m) {
     }
   }, py::arg("options"), "Raises TypeError or ValueError as vectorize() would for these options.");
   m.def("vectorize_path", &vectorize_path, py::arg("path"), py::arg("options"));
+  m.def("vectorize_encoded", &vectorize_encoded, py::arg("data"), py::arg("name"), py::arg("options"));
   m.def("vectorize_array", &vectorize_array, py::arg("image"), py::arg("name"), py::arg("options"));
   m.def("reconstruct_points", &reconstruct_points, py::arg("points"), py::arg("masses"), py::arg("name"), py::arg("options"));
 

@@ -30,12 +30,15 @@ def option_names():
 
 
 def vectorize(image, **options):
-    """Vectorizes an image: a path (str or os.PathLike) or a numpy array of pixels
-    (uint8 or uint16; (h, w) gray, (h, w, 2) gray and alpha, (h, w, 3) RGB, (h, w, 4) RGBA).
+    """Vectorizes an image: a path (str or os.PathLike), the bytes of an encoded image (PNG,
+    JPEG, ...), or a numpy array of pixels (uint8 or uint16; (h, w) gray, (h, w, 2) gray and
+    alpha, (h, w, 3) RGB, (h, w, 4) RGBA).
     A path to a text point set (.xy .xym .txt .csv) is reconstructed as the command line does.
     Returns an otvec.Result."""
     if isinstance(image, (str, os.PathLike)):
         return _otvec.vectorize_path(os.fspath(image), options)
+    if isinstance(image, (bytes, bytearray, memoryview)):
+        return _otvec.vectorize_encoded(bytes(image), options.pop("name", "bytes"), options)
     import numpy as np
 
     if not isinstance(image, np.ndarray):

@@ -55,7 +55,7 @@ def no_temporaries(folder):
 
 
 def test_a_folder_gives_the_clis_files(pages, cli_outputs, client, tmp_path):
-    report = otvec.batch(str(pages), tmp_path, client=client, progress=False)
+    report = otvec.batch(str(pages), tmp_path, client=client, progress=False, in_flight=3)  # topped up
     assert len(report.done) == PAGES and not report.failed and not report.skipped
     assert outputs(tmp_path) == cli_outputs and len(cli_outputs) == PAGES
     saved = json.loads((tmp_path / "otvec-batch.json").read_text())
@@ -89,7 +89,7 @@ def test_a_worker_killed_mid_batch(pages, cli_outputs, client, tmp_path):
     result = {}
 
     def batch():
-        result["report"] = otvec.batch(str(pages), out, client=client, progress=False)
+        result["report"] = otvec.batch(str(pages), out, client=client, progress=False, in_flight=4)
 
     t = threading.Thread(target=batch)
     t.start()

@@ -50,6 +50,15 @@ def test_point_set_file_and_array_agree_with_the_cli(cli, tmp_path):
     assert r.stats["points"] == 800
 
 
+def test_encoded_bytes_give_what_the_file_gives(cli, tmp_path):
+    path = os.path.join(SAMPLES, "la16_net.png")
+    with open(path, "rb") as f:
+        data = f.read()
+    assert otvec.vectorize(data).to_svg() == otvec.vectorize(path).to_svg()
+    with pytest.raises(ValueError, match="cannot read 'bytes'"):
+        otvec.vectorize(b"not an image")
+
+
 @pytest.mark.parametrize("kind", ["gray8", "gray16", "rgb", "rgba"])
 def test_pixels_give_what_the_file_gives(cli, tmp_path, kind):
     gray = drawing()

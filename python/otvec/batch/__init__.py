@@ -25,6 +25,8 @@ import types
 
 IMAGE_EXTENSIONS = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp", ".pgm", ".ppm", ".pbm", ".pnm", ".webp"}
 REPORT_NAME = "otvec-batch.json"
+# Tasks in flight at once: this many a worker thread, and never fewer than IN_FLIGHT_MIN.
+IN_FLIGHT_PER_THREAD, IN_FLIGHT_MIN = 16, 32
 
 
 class Report:
@@ -116,10 +118,12 @@ class _Progress:
         sys.stderr.flush()
 
 
-def run(paths, out_dir, client=None, formats=("svg",), progress=True, **options):
+def run(paths, out_dir, client=None, formats=("svg",), progress=True, in_flight=None, **options):
     """Vectorizes `paths` (files, or folders of images) into `out_dir` (made if missing), one
     output a format (svg pdf ps eps png txt json dxf) named <stem>.<format>, with otvec's options.
     `client`: a dask.distributed Client, a scheduler address, or None for a LocalCluster here.
+    `in_flight`: tasks submitted at once (default 16 a worker thread, at least 32), topped up as
+    they end.
     Writes out_dir/otvec-batch.json (the report) and returns the Report."""
     import otvec
 
@@ -157,12 +161,30 @@ def run(paths, out_dir, client=None, formats=("svg",), progress=True, **options)
             client = own
         try:
             bar = _Progress(len(todo), len(report.skipped), progress)
-            futures = [client.submit(vectorize_one, p, plan[p], options, pure=False) for p in todo]
-            for future in as_completed(futures):
+            # A bounded number of tasks in flight, topped up as they end: an archive of millions
+            # of files is not a million futures at once on the scheduler.
+            window = in_flight or max(IN_FLIGHT_MIN, IN_FLIGHT_PER_THREAD * sum(client.nthreads().values()))
+            pending = iter(todo)
+            path_of = {}
+
+            def submit_next():
+                p = next(pending, None)
+                if p is None:
+                    return None
+                f = client.submit(vectorize_one, p, plan[p], options, pure=False)
+                path_of[f.key] = p
+                return f
+
+            running = as_completed([f for f in (submit_next() for _ in range(window)) if f is not None])
+            for future in running:
                 try:
                     path, error = future.result()
                 except Exception as e:  # the task itself died (a worker lost too often)
-                    path, error = todo[futures.index(future)], "%s: %s" % (type(e).__name__, e)
+                    path, error = path_of[future.key], "%s: %s" % (type(e).__name__, e)
+                del path_of[future.key]
+                nxt = submit_next()
+                if nxt is not None:
+                    running.add(nxt)
                 if error is None:
                     report.done.append(path)
                 else:
