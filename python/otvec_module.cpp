@@ -13,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -140,26 +141,14 @@ class Result {
     return out;
   }
   py::array_t<double> vertices() const {
-    const otvec::Reconstruction& r = rec();
-    py::array_t<double> a({r.vertices.size(), size_t{2}});
-    auto m = a.mutable_unchecked<2>();
-    for (size_t i = 0; i < r.vertices.size(); ++i) m(i, 0) = r.vertices[i].x, m(i, 1) = r.vertices[i].y;
-    return a;
+    return table<double, 2>(rec().vertices, [](const otvec::Vec2& v) { return std::array{v.x, v.y}; });
   }
   py::array_t<int64_t> edges() const {
-    const otvec::Reconstruction& r = rec();
-    py::array_t<int64_t> a({r.edges.size(), size_t{2}});
-    auto m = a.mutable_unchecked<2>();
-    for (size_t i = 0; i < r.edges.size(); ++i) m(i, 0) = r.edges[i].a, m(i, 1) = r.edges[i].b;
-    return a;
+    return table<int64_t, 2>(rec().edges, [](const otvec::ResultEdge& e) { return std::array<int64_t, 2>{e.a, e.b}; });
   }
   py::array_t<double> isolated() const {
-    const otvec::Reconstruction& r = rec();
-    py::array_t<double> a({r.isolated.size(), size_t{3}});
-    auto m = a.mutable_unchecked<2>();
-    for (size_t i = 0; i < r.isolated.size(); ++i)
-      m(i, 0) = r.isolated[i].position.x, m(i, 1) = r.isolated[i].position.y, m(i, 2) = r.isolated[i].mass;
-    return a;
+    return table<double, 3>(rec().isolated,
+                            [](const otvec::IsolatedVertex& v) { return std::array{v.position.x, v.position.y, v.mass}; });
   }
   double cost() const { return rec().cost; }
   double normal_cost() const { return rec().normal_cost; }
@@ -178,16 +167,12 @@ class Result {
   }
   std::vector<size_t> level_counts() const { return level_ < 0 ? run_->settings.levels : std::vector<size_t>{}; }
 
-  py::bytes to_bytes(const std::string& format) const {
-    const std::string bytes = [&] {
-      py::gil_scoped_release release;
-      return otvec::result_bytes(parse_format(format), input(), otvec_cli::export_options(run_->settings));
-    }();
-    return py::bytes(bytes);
-  }
+  py::bytes to_bytes(const std::string& format) const { return py::bytes(to_text(format)); }
+  // The bytes the exporters write, made without the GIL.
   std::string to_text(const std::string& format) const {
+    const otvec::Format f = parse_format(format);
     py::gil_scoped_release release;
-    return otvec::result_bytes(parse_format(format), input(), otvec_cli::export_options(run_->settings));
+    return otvec::result_bytes(f, input(), otvec_cli::export_options(run_->settings));
   }
   // Written through a temporary file renamed into place: a failure leaves no file.
   void save(const std::string& path, const std::string& format) const {
@@ -209,6 +194,18 @@ class Result {
   }
 
  private:
+  // An (n, N) array, row i the N values `row` gives for items[i].
+  template <class T, size_t N, class Items, class Row>
+  static py::array_t<T> table(const Items& items, Row row) {
+    py::array_t<T> a({items.size(), N});
+    auto m = a.template mutable_unchecked<2>();
+    for (size_t i = 0; i < items.size(); ++i) {
+      const auto values = row(items[i]);
+      for (size_t k = 0; k < N; ++k) m(i, k) = values[k];
+    }
+    return a;
+  }
+
   otvec::ExportInput input() const { return otvec::ExportInput{rec(), run_->v.input, run_->name}; }
   static otvec::Format parse_format(const std::string& name) {
     auto f = otvec::format_from_name(name);
