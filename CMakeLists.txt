@@ -77,7 +77,12 @@ add_library(otvec
   src/export/page.cpp
   src/export/safe_file.cpp
   src/export/line_art_writer.cpp
+  src/export/svg_writer.cpp
+  src/export/draw_page.cpp
+  src/export/plot_paths.cpp
+  src/export/pen_order.cpp
   src/export/data_writers.cpp
+  src/export/dxf_writer.cpp
   src/tidy/tidy.cpp
   src/tidy/graph.cpp
   src/tidy/snap.cpp
@@ -91,8 +96,10 @@ add_library(otvec
   src/tidy/specks.cpp
   src/tidy/curves.cpp
   src/pipeline/vectorize.cpp
+  src/pipeline/version.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
+set_source_files_properties(src/pipeline/version.cpp PROPERTIES COMPILE_DEFINITIONS OTVEC_VERSION="${PROJECT_VERSION}")
 # Its vector versions must round as the plain one does (the same results on every processor).
 set_source_files_properties(src/transport/nearest_segment.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(otvec PROPERTIES EXPORT_NAME otvec)

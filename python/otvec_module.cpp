@@ -206,7 +206,7 @@ class Result {
     return a;
   }
 
-  otvec::ExportInput input() const { return otvec::ExportInput{rec(), run_->v.input, run_->name}; }
+  otvec::ExportInput input() const { return otvec::ExportInput{rec(), run_->v.input, run_->name, run_->settings.options_text}; }
   static otvec::Format parse_format(const std::string& name) {
     auto f = otvec::format_from_name(name);
     if (!f) throw py::value_error("format '" + name + "': unknown (svg pdf ps eps png txt json dxf)");

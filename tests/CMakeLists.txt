@@ -26,6 +26,8 @@ otvec_test(width_test)
 otvec_test(curves_test)
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+otvec_test(plot_paths_test)
+target_include_directories(plot_paths_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the exporters' pen order
 
 otvec_test(compare_test otvec::eval)
 otvec_test(tidy_test)  # the whole stage, and one file per pass (src/tidy/)

@@ -96,7 +96,7 @@ TEST(Cli, WritesEveryFormatAndStats) {
                     sec["curves"].get<double>() + sec["export"].get<double>(), sec["total"].get<double>(), 1e-6);
     EXPECT_LE(sec["simplify"].get<double>(), sec["reconstruct"].get<double>());
     EXPECT_EQ(st["edges"].get<size_t>(), count_lines(dir.path("out.txt")));
-    EXPECT_EQ(st["polylines"].get<size_t>(), count_in_file(dir.path("out.svg"), "<path"));
+    EXPECT_EQ(st["paths"].get<size_t>(), count_in_file(dir.path("out.svg"), "<path"));
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.path("out.json")));
     EXPECT_EQ(j["edges"].size(), st["edges"].get<size_t>());
     EXPECT_EQ(j["vertices"].size(), st["vertices"].get<size_t>());
@@ -354,6 +354,15 @@ std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// An SVG's drawing: all but its title and metadata (which name the input).
+std::string drawing_of(const std::string& path) {
+  std::istringstream in(slurp(path));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("<title>", 0) != 0 && line.rfind("<metadata>", 0) != 0) out += line + "\n";
+  return out;
+}
+
 // What an image is comes from its bytes, not its name: from a pipe, or named like a point set.
 TEST(Cli, ImagesAreKnownByTheirBytes) {
   TempDir dir;
@@ -361,11 +370,12 @@ TEST(Cli, ImagesAreKnownByTheirBytes) {
   ASSERT_EQ(run(img + " -q -o " + dir.path("file.svg")).code, 0);
   const Outcome piped = run("- -q -o " + dir.path("pipe.svg") + " < " + img);
   ASSERT_EQ(piped.code, 0) << piped.out;
-  EXPECT_EQ(slurp(dir.path("pipe.svg")), slurp(dir.path("file.svg")));
+  EXPECT_EQ(drawing_of(dir.path("pipe.svg")), drawing_of(dir.path("file.svg")));
+  EXPECT_NE(slurp(dir.path("pipe.svg")).find("<title>stdin</title>"), std::string::npos);
   fs::copy_file(img, dir.path("drawing.txt"));
   const Outcome named = run(dir.path("drawing.txt") + " -q -o " + dir.path("named.svg"));
   ASSERT_EQ(named.code, 0) << named.out;
-  EXPECT_EQ(slurp(dir.path("named.svg")), slurp(dir.path("file.svg")));
+  EXPECT_EQ(drawing_of(dir.path("named.svg")), drawing_of(dir.path("file.svg")));
   // A point set from a pipe still reads as one.
   const Outcome points = run("- -q -o " + dir.path("points.json") + " < " + point_set(dir));
   ASSERT_EQ(points.code, 0) << points.out;

@@ -231,7 +231,7 @@ TEST(Curves, ExportersDrawTheCurvesWhereAsked) {
   const ExportInput in{v.reconstruction.result, v.input, "circle"};
   ExportOptions auto_curves;
   const std::string svg = result_bytes(Format::Svg, in, auto_curves);
-  EXPECT_NE(svg.find(" C "), std::string::npos);
+  EXPECT_NE(svg.find(" C"), std::string::npos);
   const std::string txt = result_bytes(Format::Txt, in, auto_curves);
   EXPECT_EQ(std::count(txt.begin(), txt.end(), '\n'), static_cast<long>(v.reconstruction.result.edges.size()));
   ExportOptions on = auto_curves;
@@ -243,7 +243,7 @@ TEST(Curves, ExportersDrawTheCurvesWhereAsked) {
   EXPECT_NE(dxf.find("SPLINE"), std::string::npos);
   ExportOptions off = auto_curves;
   off.curves = CurveUse::Off;
-  EXPECT_EQ(result_bytes(Format::Svg, in, off).find(" C "), std::string::npos);
+  EXPECT_EQ(result_bytes(Format::Svg, in, off).find(" C"), std::string::npos);
   EXPECT_NE(result_bytes(Format::Json, in, off).find("\"curves\""), std::string::npos);  // the data says what was fitted
 }
 

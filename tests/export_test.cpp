@@ -72,7 +72,10 @@ std::vector<SvgPath> parse_svg(const std::string& file, double& width, double& h
   std::function<void(const tinyxml2::XMLElement*)> visit = [&](const tinyxml2::XMLElement* e) {
     if (std::string(e->Name()) == "path") {
       SvgPath p;
-      std::istringstream d(e->Attribute("d"));
+      std::string text = e->Attribute("d");
+      for (size_t i = text.size(); i-- > 0;)  // "M12 3 L4 5" as "M 12 3 L 4 5"
+        if (std::isalpha(static_cast<unsigned char>(text[i]))) text.insert(i + 1, " ");
+      std::istringstream d(text);
       std::string cmd;
       while (d >> cmd) {
         if (cmd == "Z") { p.closed = true; continue; }
@@ -145,12 +148,15 @@ TEST(Export, PolylinesCoverEveryEdgeOnce) {
   }
 }
 
-// The known result in SVG: one path per polyline, the closed flag, coordinates to 1e-3.
+// The known result in SVG: without joins and reordering, one path per polyline in chain order,
+// the closed flag, coordinates to 1e-3; with them (the default), every edge drawn exactly once.
 TEST(Export, SvgHasOnePathPerPolyline) {
   TempDir dir;
   const Reconstruction r = known_result();
   const PointSet f = frame(120, 80);
   ExportOptions o;
+  o.join = JoinMode::Off;
+  o.order = false;
   write_result(dir.path("r.svg"), Format::Svg, {r, f, "known"}, o);
   double w, h;
   const std::vector<SvgPath> paths = parse_svg(dir.path("r.svg"), w, h);
@@ -163,12 +169,28 @@ TEST(Export, SvgHasOnePathPerPolyline) {
     ASSERT_EQ(paths[i].points.size(), ps[i].vertices.size());
     for (size_t k = 0; k < ps[i].vertices.size(); ++k) EXPECT_TRUE(same(paths[i].points[k], r.vertices[ps[i].vertices[k]]));
   }
-  // Isolated vertices as dots when asked.
+  write_result(dir.path("j.svg"), Format::Svg, {r, f, "known"}, ExportOptions{});
+  const std::vector<SvgPath> joined = parse_svg(dir.path("j.svg"), w, h);
+  EXPECT_LT(joined.size(), ps.size());  // the open chains through the junction joined
+  std::vector<int> drawn(r.edges.size(), 0);
+  for (const SvgPath& p : joined)
+    for (size_t k = 0; k + (p.closed ? 0 : 1) < p.points.size(); ++k) {
+      const Vec2 a = p.points[k], b = p.points[(k + 1) % p.points.size()];
+      for (size_t e = 0; e < r.edges.size(); ++e) {
+        const Vec2 u = r.vertices[r.edges[e].a], v = r.vertices[r.edges[e].b];
+        if ((same(a, u) && same(b, v)) || (same(a, v) && same(b, u))) ++drawn[e];
+      }
+    }
+  for (int d : drawn) EXPECT_EQ(d, 1);
+  // Isolated vertices as dots when asked, in their own layer.
   o.draw_isolated = true;
   write_result(dir.path("d.svg"), Format::Svg, {r, f, "known"}, o);
   tinyxml2::XMLDocument doc;
   doc.LoadFile(dir.path("d.svg").c_str());
-  const tinyxml2::XMLElement* c = doc.FirstChildElement("svg")->FirstChildElement("g")->FirstChildElement("circle");
+  const tinyxml2::XMLElement* g = doc.FirstChildElement("svg")->FirstChildElement("g");
+  while (g && std::string(g->Attribute("id")) != "dots") g = g->NextSiblingElement("g");
+  ASSERT_NE(g, nullptr);
+  const tinyxml2::XMLElement* c = g->FirstChildElement("circle");
   ASSERT_NE(c, nullptr);
   EXPECT_DOUBLE_EQ(c->DoubleAttribute("cx"), 5);
 }
@@ -192,7 +214,7 @@ TEST(Export, CairoFormatsHaveThePageSize) {
     std::string line, size;
     while (std::getline(in, line))
       if (line.rfind("Page size:", 0) == 0) size = line;
-    EXPECT_NE(size.find("120 x 80 pts"), std::string::npos) << size;
+    EXPECT_NE(size.find("90 x 60 pts"), std::string::npos) << size;  // 120 x 80 px at 96 dpi
   }
   cv::Mat png = cv::imread(dir.path("r.png"), cv::IMREAD_GRAYSCALE);
   ASSERT_EQ(png.cols, 120);
@@ -209,7 +231,9 @@ TEST(Export, DataFormats) {
   const PointSet f = frame(120, 80);
   write_result(dir.path("r.txt"), Format::Txt, {r, f, "known"}, {});
   write_result(dir.path("r.json"), Format::Json, {r, f, "known"}, {});
-  write_result(dir.path("r.dxf"), Format::Dxf, {r, f, "known"}, {});
+  ExportOptions apart;
+  apart.join = JoinMode::Off;
+  write_result(dir.path("r.dxf"), Format::Dxf, {r, f, "known"}, apart);
   std::ifstream txt(dir.path("r.txt"));
   int lines = 0;
   double x1, y1, x2, y2;

@@ -71,11 +71,30 @@ void check_values(const CLI::App& app, const Settings& s) {
     if (c.size() != 7 || c[0] != '#' || c.find_first_not_of("0123456789abcdefABCDEF", 1) != std::string::npos)
       throw Failure{kUsage, std::string(name) + " '" + printable(c, 40) + "': expected #rrggbb"};
   };
+  if (s.width_classes < 0 || s.width_classes > 64) throw Failure{kUsage, "--width-classes must be between 0 and 64"};
   color("--color", s.color);
   if (!s.background.empty()) color("--background", s.background);
   if (!s.crop.empty()) parse_crop(s.crop);
   otvec::RasterOptions probe;
   set_polarity_and_threshold(false, false, s.threshold, probe);
+}
+
+// The options given that shape the result, as --name=value in the table's order (the same
+// text for the same settings, however spelled): all but the inputs, outputs, report and progress.
+std::string options_text(const CLI::App& app) {
+  static const std::vector<std::string> skip{"output", "output-dir", "stats", "jobs", "threads", "quiet", "verbose"};
+  std::string text;
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_lnames().empty()) continue;
+    const std::string& name = o->get_lnames()[0];
+    if (std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
+    text += (text.empty() ? "--" : " --") + name;
+    if (o->get_expected_max() == 0) continue;
+    std::string values;
+    for (const std::string& r : o->results()) values += (values.empty() ? "" : ",") + r;
+    text += "=" + printable(values, 200);
+  }
+  return text;
 }
 
 // Edits (insertions, deletions, substitutions) from a to b.
@@ -182,7 +201,17 @@ void add_options(CLI::App& app, Settings& s) {
       ->capture_default_str()->group(ex);
   app.add_option("--color", s.color, "stroke color #rrggbb")->capture_default_str()->group(ex);
   app.add_option("--background", s.background, "page color #rrggbb (default: transparent)")->group(ex);
-  app.add_option("--dpi", s.dpi, "input units per inch (1 px = 72/dpi pt)")->capture_default_str()->group(ex);
+  app.add_option("--dpi", s.dpi, "input pixels per inch: the drawing's real size (at 96, 1 px of the image is 1 px of "
+                                 "the SVG and of the PNG, 0.75 pt of a PDF)")->capture_default_str()->group(ex);
+  app.add_option("--units", s.units, "the SVG's page size in px (at 96 dpi), mm, in or pt; DXF coordinates in inches "
+                                     "with in, else mm")
+      ->check(CLI::IsMember({"px", "mm", "in", "pt"}))->capture_default_str()->group(ex);
+  app.add_option("--join", s.join, "draw chains that meet at a junction as one stroke, the straightest pairs first "
+                                   "(fewer pen lifts): auto (with round caps, where it changes nothing drawn), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(ex);
+  app.add_option("--width-classes", s.width_classes, "with --stroke-width auto, gather the widths into at most N "
+                                                     "classes, a layer each (0: every stroke its own width)")
+      ->capture_default_str()->group(ex);
   app.add_flag("--debug-layer", s.debug_layer, "draw points, ghost edges, kept (green) and filtered (red) edges")->group(ex);
   app.add_flag("--dxf-splines", s.dxf_splines, "with --curves on, DXF curves as SPLINE entities (default: flattened LWPOLYLINEs)")->group(ex);
   app.add_flag("--dots", s.dots, "draw isolated vertices as dots (area proportional to mass)")->group(ex);
@@ -223,6 +252,7 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
     err << "otvec: " << f.message << "\n";
     return f.code;
   }
+  s.options_text = options_text(app);
 
   // Plan the jobs: which files each input writes.
   try {
@@ -343,6 +373,9 @@ otvec::ExportOptions export_options(const Settings& s) {
   xo.min_isolated_mass = s.min_dot_mass >= 0 ? s.min_dot_mass : 0;
   xo.curves = s.curves == "on" ? otvec::CurveUse::On : s.curves == "off" ? otvec::CurveUse::Off : otvec::CurveUse::Auto;
   xo.dxf_splines = s.dxf_splines;
+  xo.units = s.units == "mm" ? otvec::Units::Mm : s.units == "in" ? otvec::Units::In : s.units == "pt" ? otvec::Units::Pt : otvec::Units::Px;
+  xo.join = s.join == "on" ? otvec::JoinMode::On : s.join == "off" ? otvec::JoinMode::Off : otvec::JoinMode::Auto;
+  xo.width_classes = s.width_classes;
   return xo;
 }
 
@@ -360,6 +393,7 @@ Settings parse_settings(const std::vector<std::string>& args) {
   }
   check_values(app, s);
   s.inputs.clear();
+  s.options_text = options_text(app);
   return s;
 }
 

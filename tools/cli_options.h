@@ -58,7 +58,10 @@ struct Settings {
   std::string stroke_width = "auto";
   std::string color = "#000000";
   std::string background;
-  double dpi = 72;
+  double dpi = 96;
+  std::string units = "px";
+  std::string join = "auto";
+  int width_classes = 4;
   bool debug_layer = false;
   bool dots = false;
   double min_dot_mass = -1;
@@ -68,6 +71,8 @@ struct Settings {
   bool verbose = false;
   int jobs = 0;
   unsigned threads = 0;
+  // the options that shape the result, as given (no input, output or report named): for the SVG's metadata
+  std::string options_text;
 };
 
 //! One input and the files it writes ("-": standard output).

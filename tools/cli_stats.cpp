@@ -2,6 +2,7 @@
 #include "cli_stats.h"
 
 #include "otvec/curves.h"
+#include "otvec/export.h"
 #include "otvec/polylines.h"
 
 namespace otvec_cli {
@@ -31,6 +32,11 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
     j["curve_nodes"] = otvec::curve_nodes(r.curves);
     j["curve_pieces"] = pieces;
   }
+  // What the SVG draws: paths after joining (pen lifts), and the pen-up travel between them.
+  const otvec::PlotPaths drawn = otvec::drawn_paths(otvec::Format::Svg, {r, v.input, input, ""}, export_options(s));
+  j["paths"] = drawn.paths.size();
+  j["pen_travel"] = drawn.travel;
+  j["width_classes"] = drawn.class_widths;
   j["cost"] = r.cost;
   j["normal_cost"] = r.normal_cost;
   j["tangential_cost"] = r.tangential_cost;

@@ -108,7 +108,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
   // Exporters.
   const otvec::ExportOptions xo = export_options(s);
   auto write_all = [&](const otvec::Reconstruction& r, size_t level) {
-    otvec::ExportInput in{r, v.input, job.input};
+    otvec::ExportInput in{r, v.input, job.input, s.options_text};
     for (const auto& [path, format] : job.outputs) {
       try {
         if (path == "-") {

@@ -4,6 +4,7 @@
 //! (segments text, JSON, DXF). Exporters see only the plain Reconstruction.
 
 #include "otvec/atomic_file.h"
+#include "otvec/plot_paths.h"
 #include "otvec/point_set.h"
 #include "otvec/reconstruct.h"
 
@@ -40,13 +41,28 @@ enum class CurveUse {
   Off,   //!< none
 };
 
+//! The unit of an SVG's page size (its coordinates are always input units) and of a DXF's
+//! coordinates (mm unless inches are asked for).
+enum class Units { Px, Mm, In, Pt };
+
+//! When chains meeting at a junction are drawn as one path.
+enum class JoinMode {
+  Auto,  //!< with round caps and joins, where joining changes nothing drawn
+  On,    //!< always
+  Off,   //!< never: every chain its own path
+};
+
 //! Line art options.
 struct ExportOptions {
   double stroke_width = 1;        //!< line width in input units (ignored with auto_width)
   bool auto_width = false;        //!< each polyline as wide as its ink (see polyline_width)
+  int width_classes = 4;          //!< with auto_width, the widths gathered into at most this many classes (0: one a path)
   std::string color = "#000000";  //!< stroke color, #rrggbb
   std::string background;         //!< page color, #rrggbb; empty: transparent (white for PDF/PS)
-  double dpi = 72;                //!< input units per inch: 1 unit = 72/dpi pt
+  double dpi = 96;                //!< input units per inch: 1 unit = 96/dpi px = 72/dpi pt
+  Units units = Units::Px;        //!< the unit of the SVG's width and height; DXF in inches with In, else mm
+  JoinMode join = JoinMode::Auto; //!< chains joined through junctions into long strokes
+  bool order = true;              //!< paths ordered and turned to shorten pen-up travel
   bool draw_isolated = false;     //!< draw isolated vertices as dots, area proportional to mass
   double min_isolated_mass = 0;   //!< leave out isolated vertices lighter than this
   bool debug_layer = false;       //!< also draw input points, ghost edges, kept (green) and filtered (red) edges
@@ -63,8 +79,13 @@ bool uses_curves(Format format, const ExportOptions& options, const Reconstructi
 struct ExportInput {
   const Reconstruction& result;
   const PointSet& input;                  //!< the points the result came from (page, debug layer)
-  std::string source_name;                //!< for the JSON
+  std::string source_name;                //!< for the JSON, and the SVG's title (its file name)
+  std::string options = {};               //!< the options the result was made with, for the SVG's metadata
 };
+
+//! \brief The paths the line art of `format` draws under these options: chains joined, widths
+//! in classes, in pen order (what SVG, PDF, PS, EPS, PNG and DXF draw).
+PlotPaths drawn_paths(Format format, const ExportInput& in, const ExportOptions& options);
 
 //! \brief Writes the result to `path` in `format`, through a temporary file beside it renamed
 //! into place when complete: a failure leaves no file behind.

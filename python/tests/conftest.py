@@ -18,6 +18,11 @@ def cli():
     return path
 
 
+def svg_drawing(svg):
+    """An SVG's drawing: all but its title and metadata, which name the input."""
+    return "".join(l for l in svg.splitlines(True) if not l.startswith(("<title>", "<metadata>")))
+
+
 def run_cli(cli, *args):
     return subprocess.run([cli, *args, "--quiet"], capture_output=True, text=True)
 

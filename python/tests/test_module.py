@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import otvec
-from conftest import SAMPLES, drawing, run_cli, write_pnm
+from conftest import SAMPLES, drawing, run_cli, svg_drawing, write_pnm
 
 
 @pytest.mark.parametrize("name", ["la02_church.png", "hw_church.png", "kj01_ei.png", "la16_net.png"])
@@ -44,7 +44,7 @@ def test_point_set_file_and_array_agree_with_the_cli(cli, tmp_path):
     xy, masses = (pts[:, :2], pts[:, 2]) if pts.shape[1] == 3 else (pts, None)
     r = otvec.reconstruct(xy, masses, max_points=800)
     by_file = otvec.vectorize(path, max_points=800)
-    assert r.to_svg() == by_file.to_svg()
+    assert svg_drawing(r.to_svg()) == svg_drawing(by_file.to_svg())
     assert json.loads(by_file.to_json()) == cli_json
     assert r.cost == pytest.approx(cli_json["cost"], rel=1e-12)
     assert r.stats["points"] == 800
@@ -54,7 +54,7 @@ def test_encoded_bytes_give_what_the_file_gives(cli, tmp_path):
     path = os.path.join(SAMPLES, "la16_net.png")
     with open(path, "rb") as f:
         data = f.read()
-    assert otvec.vectorize(data).to_svg() == otvec.vectorize(path).to_svg()
+    assert svg_drawing(otvec.vectorize(data).to_svg()) == svg_drawing(otvec.vectorize(path).to_svg())
     with pytest.raises(ValueError, match="cannot read 'bytes'"):
         otvec.vectorize(b"not an image")
 
@@ -76,12 +76,12 @@ def test_pixels_give_what_the_file_gives(cli, tmp_path, kind):
     out = tmp_path / "cli.svg"
     assert run_cli(cli, str(image), "-o", str(out)).returncode == 0
     r = otvec.vectorize(pixels)
-    assert r.to_svg() == out.read_text()
+    assert svg_drawing(r.to_svg()) == svg_drawing(out.read_text())
     assert len(r.polylines) > 0
     # A strided view (a crop of a larger array) reads as its pixels.
     wide = np.zeros((pixels.shape[0], pixels.shape[1] * 2) + pixels.shape[2:], pixels.dtype)
     wide[:, ::2] = pixels
-    assert otvec.vectorize(wide[:, ::2]).to_svg() == out.read_text()
+    assert svg_drawing(otvec.vectorize(wide[:, ::2]).to_svg()) == svg_drawing(out.read_text())
 
 
 def test_result_parts_are_consistent(tmp_path):
@@ -114,7 +114,7 @@ def test_result_parts_are_consistent(tmp_path):
             assert (c[0, 0] == c[-1, 3]).all()
         else:
             assert (c[0, 0] == p[0]).all() and (c[-1, 3] == p[-1]).all()
-    assert "C " in r.to_svg() or all(all(k) for k in r.curve_corners)
+    assert " C" in r.to_svg() or all(all(k) for k in r.curve_corners)
 
 
 def test_errors_are_the_clis_messages(cli, tmp_path):
