@@ -66,6 +66,16 @@ if(NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:otvec_cli>)
 endif()
 
+# What real tools read from the outputs: ezdxf's loader and auditor, Inkscape's page size and its
+# DXF importer, the pen order against a plain reference (tests/readers, pytest).
+if(OTVEC_BUILD_TOOLS AND NOT OTVEC_SANITIZE AND NOT OTVEC_FUZZ)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME Readers.outputs
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/readers/test_readers.py)
+  set_tests_properties(Readers.outputs PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "PYTHONDONTWRITEBYTECODE=1;OTVEC_BINARY=$<TARGET_FILE:otvec_cli>")
+endif()
+
 # The Python module and its Dask batches (pytest, python/tests): the module against the command
 # line, and a LocalCluster of two worker processes.
 if(OTVEC_BUILD_TOOLS AND OTVEC_BUILD_PYTHON)
