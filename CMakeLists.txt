@@ -136,7 +136,7 @@ target_include_directories(otvec_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(OTVEC_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   # The command line's options (names, defaults, checks) and statistics: the CLI's and the Python module's.
-  add_library(otvec_cli_options STATIC tools/cli_options.cpp tools/cli_stats.cpp)
+  add_library(otvec_cli_options STATIC tools/cli_options.cpp tools/cli_stats.cpp tools/help_text.cpp)
   target_include_directories(otvec_cli_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   target_compile_options(otvec_cli_options PRIVATE ${OTVEC_WARNINGS})
   target_compile_definitions(otvec_cli_options PRIVATE OTVEC_VERSION="${PROJECT_VERSION}")
@@ -176,6 +176,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS otvec EXPORT otvecTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES docs/otvec.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(DIRECTORY include/otvec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         PATTERN cgal_baseline.h EXCLUDE PATTERN svg_read.h EXCLUDE PATTERN ink_compare.h EXCLUDE
         PATTERN drawing_cost.h EXCLUDE)  # the evaluation code's: not installed

@@ -36,7 +36,7 @@ target_sources(tidy_test PRIVATE tidy_snap_test.cpp tidy_bridge_test.cpp tidy_cr
                tidy_straighten_test.cpp tidy_specks_test.cpp tidy_curves_test.cpp)
 
 otvec_test(cli_test nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>")
+target_compile_definitions(cli_test PRIVATE OTVEC_BINARY="$<TARGET_FILE:otvec_cli>" OTVEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test otvec_cli)
 
 # Hostile inputs through the command line; the timeout is the bound of the quadratic compare's test.

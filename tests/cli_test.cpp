@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 
 #include <random>
@@ -208,6 +209,34 @@ TEST(Cli, ErrorsHaveCodesAndLeaveNoFile) {
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--tolerance"), std::string::npos);
   EXPECT_NE(help.out.find("--stroke-width"), std::string::npos);
+  EXPECT_NE(help.out.find("Examples:"), std::string::npos);
+  EXPECT_NE(help.out.find("Exit codes:"), std::string::npos);
+  for (const std::string& h : {help.out, run("compare --help").out}) {
+    std::istringstream lines(h);
+    for (std::string l; std::getline(lines, l);) EXPECT_LE(l.size(), 80u) << l;
+  }
+  // The man page names every option the help does.
+  std::ifstream man_file(std::string(OTVEC_SOURCE_DIR) + "/docs/otvec.1");
+  const std::string man((std::istreambuf_iterator<char>(man_file)), {});
+  ASSERT_FALSE(man.empty());
+  size_t named = 0;
+  for (size_t at = help.out.find("--"); at != std::string::npos; at = help.out.find("--", at + 2)) {
+    size_t end = at + 2;
+    while (end < help.out.size() && (std::isalnum(static_cast<unsigned char>(help.out[end])) || help.out[end] == '-')) ++end;
+    std::string name = help.out.substr(at + 2, end - at - 2);
+    if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) continue;
+    std::string troff = "\\-\\-";
+    for (char c : name) troff += c == '-' ? std::string("\\-") : std::string(1, c);
+    EXPECT_NE(man.find(troff), std::string::npos) << "--" << name << " is not in docs/otvec.1";
+    ++named;
+  }
+  EXPECT_GT(named, 40u);
+  // Every format goes to standard output as itself.
+  EXPECT_EQ(run(img + " -q -f pdf -o - > " + dir.path("o.pdf")).code, 0);
+  std::ifstream pdf(dir.path("o.pdf"), std::ios::binary);
+  std::string magic(4, '\0');
+  pdf.read(magic.data(), 4);
+  EXPECT_EQ(magic, "%PDF");
   const Outcome version = run("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_NE(version.out.find("otvec"), std::string::npos);

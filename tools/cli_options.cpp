@@ -1,6 +1,8 @@
 // The otvec command line's arguments: parsed, checked, planned into jobs.
 #include "cli_options.h"
 
+#include "help_text.h"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -134,7 +136,7 @@ std::string suggestion(int argc, const char* const* argv) {
 void add_options(CLI::App& app, Settings& s) {
   app.add_option("INPUT", s.inputs, "images or point sets")->required();
   app.add_option("-o,--output", s.outputs, "output file (repeatable); format from the extension: .svg .pdf .ps .eps "
-                                           ".png .txt .json .dxf; '-' writes SVG to stdout (default: INPUT stem .svg)");
+                                           ".png .txt .json .dxf; '-' writes to stdout, SVG unless -f says (default: INPUT stem .svg)");
   app.add_option("-f,--format", s.formats, "force the format (svg pdf ps eps png txt json dxf); with -O, the formats to write");
   app.add_option("-O,--output-dir", s.out_dir, "write DIR/<input stem>.<ext> for each input");
 
@@ -234,12 +236,24 @@ int parse_command_line(int argc, const char* const* argv, Command& command, std:
                "otvec compare IMAGE RESULT.svg... scores vector results against an image (otvec compare --help).",
                "otvec"};
   app.set_version_flag("--version", std::string("otvec ") + OTVEC_VERSION);
+  app.footer("\nExamples:\n"
+             "  otvec drawing.png                       writes drawing.svg beside it\n"
+             "  otvec scan.jpg -o scan.pdf --dpi 300    a PDF at the scan's real size\n"
+             "  otvec *.png -O out -f svg -f dxf -j 2   a folder of pages, two at a time\n"
+             "  otvec plan.png -o plan.dxf --units in   DXF in inches, a layer a line width\n"
+             "  otvec points.xy -n 200 -o shape.svg     a point set, 200 vertices\n"
+             "  otvec - -f pdf -o - < page.png > page.pdf   from a pipe to a pipe\n"
+             "\nExit codes: 0 done; 1 a usage error (nothing read or written); 2 an input could\n"
+             "not be read or vectorized; 3 an output could not be written. With several inputs\n"
+             "the batch goes on past a bad one and ends with the highest code.\n"
+             "See also: man otvec, otvec compare --help.");
   add_options(app, s);
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e, out, err);
+  } catch (const CLI::CallForHelp&) {
+    out << wrap_help(app.help());
+    return kOk;
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,8 @@
 // transport cost of the image's points onto the drawn lines. Can run otvec and potrace itself.
 #include "compare_command.h"
 
+#include "help_text.h"
+
 #include "cli_common.h"
 
 #include "otvec/atomic_file.h"
@@ -465,8 +467,9 @@ int compare_main(int argc, char** argv) {
   app.add_option("--blur", o.blur, "gradient mode: Gaussian blur sigma in pixels");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << wrap_help(app.help());
+    return kOk;
   } catch (const CLI::ParseError& e) {
     std::cerr << "otvec compare: " << e.what() << "\n(see otvec compare --help)\n";
     return kUsage;
