@@ -367,6 +367,33 @@ TEST(Raster, FaintLineOnNoisyPaperIsFoundAndWeighsAsInk) {
   EXPECT_GT(heaviest, 0.9);    // its darkest pixels weigh as full ink
 }
 
+// Colour ink is measured from the paper's colour, not by luminance: a red line as light as its
+// gray paper (with grain) is found, as are a yellow line on white and a blue one on yellow paper;
+// a gray page's points are the same as before.
+TEST(Raster, ColourLinesAreInkWhateverTheirLuminance) {
+  TempDir dir;
+  struct Case { cv::Scalar ink, paper; };
+  // BGR: (255, 60, 140) RGB has the luminance of gray 128; #f0d000; blue on a yellow note.
+  for (const Case& c : {Case{{140, 60, 255}, {128, 128, 128}}, Case{{0, 0xd0, 0xf0}, {255, 255, 255}},
+                        Case{{255, 60, 60}, {80, 230, 250}}}) {
+    cv::Mat img(200, 300, CV_8UC3, c.paper);
+    cv::line(img, {20, 100}, {280, 100}, c.ink, 3);
+    cv::Mat noise(img.size(), CV_16SC3), noisy;
+    cv::RNG rng(3);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 4);
+    img.convertTo(noisy, CV_16SC3);
+    noisy += noise;
+    noisy.convertTo(img, CV_8UC3);
+    const RasterPoints rp = read_image_points(write_image(dir, "colour.png", img), otvec::default_raster_options());
+    ASSERT_GT(rp.points.points.size(), 100u) << c.ink;
+    size_t near_line = 0;
+    double mass = 0;
+    for (const WeightedPoint& p : rp.points.points) near_line += std::abs(p.y - 100) < 4, mass += p.mass;
+    EXPECT_GT(near_line, 0.9 * rp.points.points.size()) << c.ink;
+    EXPECT_GT(mass, 0.6 * 3 * 260) << c.ink;  // most of the line's area as full ink
+  }
+}
+
 // Stroke widths from the distance transform, and contraction onto the centreline.
 TEST(Raster, SpeckFractionCountsBlobsNotStrokes) {
   TempDir dir;

@@ -36,6 +36,9 @@ using detail::merge_close_points;
 using detail::speck_fraction;
 
 constexpr int kBins = 1024;
+// A colour pixel's channels may stray this far from the paper's beyond their common shift
+// (sensor and JPEG chroma noise) without counting as colour.
+constexpr double kChromaNoise = 0.02;
 // Which tone is ink: pixels this many median absolute deviations of the page's tone from it,
 // and at least this far in luminance, count as ink on their side.
 constexpr double kInkDeviations = 5, kMinInkContrast = 0.05;
@@ -74,10 +77,44 @@ const std::array<double, 256>& gray_table() {
 
 int bin_of(double v) { return v > 0 ? std::min(kBins - 1, static_cast<int>(std::min(v, 1.0) * kBins)) : 0; }
 
-// Luminance (ITU-R 601, as OpenCV's gray conversion) and alpha of every pixel, row by row.
+// The paper's colour: the median of each channel (most of a page is paper), in [0, 1], BGR.
+std::array<double, 3> paper_colour(const cv::Mat& img) {
+  std::array<std::vector<uint64_t>, 3> hist;
+  for (auto& h : hist) h.assign(kBins, 0);
+  const int c = img.channels();
+  for (int r = 0; r < img.rows; ++r)
+    for (int x = 0; x < img.cols; ++x)
+      for (int k = 0; k < 3; ++k) {
+        double v = 0;
+        switch (img.depth()) {
+          case CV_8U: v = unit(img.ptr<uint8_t>(r)[x * c + k]); break;
+          case CV_16U: v = unit(img.ptr<uint16_t>(r)[x * c + k]); break;
+          default: v = unit(img.ptr<float>(r)[x * c + k]); break;
+        }
+        ++hist[k][bin_of(std::isnan(v) ? 0 : v)];
+      }
+  std::array<double, 3> paper{};
+  const uint64_t half = (static_cast<uint64_t>(img.rows) * img.cols + 1) / 2;
+  for (int k = 0; k < 3; ++k) {
+    uint64_t acc = 0;
+    for (int b = 0; b < kBins; ++b)
+      if ((acc += hist[k][b]) >= half) { paper[k] = (b + 0.5) / kBins; break; }
+  }
+  return paper;
+}
+
+// The tone of every pixel, row by row, with its alpha: the luminance (ITU-R 601, as OpenCV's gray
+// conversion) for gray images; for colour ones the distance from the paper's colour, on the side
+// of the paper its luminance is (so that a yellow or a red line as light as the paper is ink):
+// the paper's luminance moved by the larger of the luminance difference and the most any channel
+// differs from the paper beyond that common shift (a shadow moves every channel alike).
 struct Pixels {
   const cv::Mat& img;
   double page = 1;  // tone of transparent pixels
+  bool colour = false;                 // measure colour images from the paper's colour
+  std::array<double, 3> paper{1, 1, 1};  // the paper's colour, BGR
+  Pixels(const cv::Mat& m, double page_tone, const std::array<double, 3>& paper_bgr)
+      : img(m), page(page_tone), colour(m.channels() >= 3), paper(paper_bgr) {}
   template <class Fn>
   void for_each_row(int row, Fn&& fn) const {
     switch (img.depth()) {
@@ -116,7 +153,14 @@ struct Pixels {
       if (c == 1) lum = unit(p[0]);
       else if (c == 2) { lum = unit(p[0]); alpha = unit(p[1]); }
       else {
-        lum = 0.114 * unit(p[0]) + 0.587 * unit(p[1]) + 0.299 * unit(p[2]);  // BGR
+        const double b = unit(p[0]), g = unit(p[1]), r = unit(p[2]);
+        lum = 0.114 * b + 0.587 * g + 0.299 * r;  // BGR
+        if (colour) {
+          const double paper_lum = 0.114 * paper[0] + 0.587 * paper[1] + 0.299 * paper[2];
+          const double dl = lum - paper_lum;
+          const double chroma = std::max({std::abs(b - paper[0] - dl), std::abs(g - paper[1] - dl), std::abs(r - paper[2] - dl)}) - kChromaNoise;
+          if (chroma > std::abs(dl)) lum = paper_lum + (dl > 0 ? chroma : -chroma);
+        }
         if (c == 4) alpha = unit(p[3]);
       }
       if (std::isnan(lum) || std::isnan(alpha)) lum = alpha = 0;  // a float image's missing value: page
@@ -350,7 +394,9 @@ RasterPoints points_from_image(cv::Mat img, const std::string& warning, const st
   }
   // Which tone is ink is the whole page's: a crop of dense hatching or of a wide stroke can be
   // mostly ink, and its own median would read it as light ink on a dark page.
-  const bool detected_dark_ink = opt.mode != RasterMode::Gray || opt.polarity != Polarity::Auto || is_dark_ink(Pixels{img, 1.0});
+  // The paper's colour is the whole page's too.
+  const std::array<double, 3> paper = img.channels() >= 3 ? paper_colour(img) : std::array<double, 3>{1, 1, 1};
+  const bool detected_dark_ink = opt.mode != RasterMode::Gray || opt.polarity != Polarity::Auto || is_dark_ink(Pixels(img, 1.0, paper));
   // Crop, then downscale.
   if (opt.crop.width > 0 || opt.crop.height > 0) {
     const cv::Rect r(opt.crop.x, opt.crop.y, opt.crop.width, opt.crop.height);
@@ -376,7 +422,7 @@ RasterPoints points_from_image(cv::Mat img, const std::string& warning, const st
   if (!warning.empty()) out.warnings.push_back(name + ": " + warning);
   out.points.width = frame_w;
   out.points.height = frame_h;
-  Pixels px{img, opt.polarity == Polarity::LightInk ? 0.0 : 1.0};
+  Pixels px(img, opt.polarity == Polarity::LightInk ? 0.0 : 1.0, paper);
 
   // Mass of every pixel, by mode: either computed on the fly from the rows, or from a full map.
   cv::Mat mass_map;  // CV_32F, when the mode needs whole-image filtering
