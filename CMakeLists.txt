@@ -97,6 +97,7 @@ add_library(otvec
   src/tidy/curves.cpp
   src/pipeline/vectorize.cpp
   src/pipeline/version.cpp
+  src/pipeline/ink_colours.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 set_source_files_properties(src/pipeline/version.cpp PROPERTIES COMPILE_DEFINITIONS OTVEC_VERSION="${PROJECT_VERSION}")

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -433,6 +434,54 @@ TEST(Cli, AMisspelledOptionGetsASuggestion) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("did you mean --tolerance?"), std::string::npos) << r.out;
   EXPECT_EQ(run(drawing(dir) + " --zzzzzzzzzz").out.find("did you mean"), std::string::npos);
+}
+
+// Each line in its ink's colour with --color keep, in the SVG and as DXF true colours.
+TEST(Cli, ColorKeepDrawsEachLineInItsInk) {
+  TempDir dir;
+  cv::Mat img(160, 240, CV_8UC3, cv::Scalar(235, 240, 245));
+  cv::line(img, {20, 40}, {220, 40}, cv::Scalar(30, 40, 220), 3);      // red (BGR)
+  cv::circle(img, {120, 105}, 35, cv::Scalar(200, 60, 20), 3);         // blue
+  const std::string path = write_image(dir, "two.png", img);
+  ASSERT_EQ(run(path + " -q --color keep -o " + dir.path("k.svg") + " -o " + dir.path("k.dxf")).code, 0);
+  const std::string svg = slurp(dir.path("k.svg"));
+  std::set<std::string> colors;
+  for (size_t at = svg.find("<path id="); at != std::string::npos; at = svg.find("<path id=", at + 1)) {
+    const size_t c = svg.find("stroke=\"#", at);
+    ASSERT_LT(c, svg.find("/>", at)) << "a path with no colour of its own";
+    colors.insert(svg.substr(c + 8, 7));
+  }
+  auto near = [&](int r, int g, int b) {
+    for (const std::string& c : colors)
+      if (std::abs(std::stoi(c.substr(1, 2), nullptr, 16) - r) < 40 && std::abs(std::stoi(c.substr(3, 2), nullptr, 16) - g) < 40 &&
+          std::abs(std::stoi(c.substr(5, 2), nullptr, 16) - b) < 40)
+        return true;
+    return false;
+  };
+  EXPECT_TRUE(near(220, 40, 30)) << svg;
+  EXPECT_TRUE(near(20, 60, 200)) << svg;
+  EXPECT_NE(slurp(dir.path("k.dxf")).find("\n420\n"), std::string::npos);
+  ASSERT_EQ(run(path + " -q -o " + dir.path("b.svg")).code, 0);
+  EXPECT_EQ(slurp(dir.path("b.svg")).find("<path id=\"p1\" stroke="), std::string::npos);  // without keep: the layer's black
+}
+
+// Ink left out of every line is said, on stderr and in --stats; a clean drawing says nothing.
+TEST(Cli, LeftOutInkIsSaid) {
+  TempDir dir;
+  const Outcome clean = run(drawing(dir) + " -o " + dir.path("c.svg") + " --stats " + dir.path("c.json"));
+  ASSERT_EQ(clean.code, 0) << clean.out;
+  EXPECT_LT(nlohmann::json::parse(std::ifstream(dir.path("c.json")))["ink_left_out"].get<double>(), 0.01);
+  EXPECT_EQ(clean.out.find("warning"), std::string::npos) << clean.out;
+  cv::RNG rng(5);
+  // Salt and pepper: most of the ink is specks, left out, and said.
+  cv::Mat salt(200, 300, CV_8UC1, cv::Scalar(255));
+  cv::line(salt, {20, 100}, {280, 100}, cv::Scalar(0), 3);
+  for (int k = 0; k < 1500; ++k) cv::circle(salt, {static_cast<int>(rng.uniform(0, 300)), static_cast<int>(rng.uniform(0, 200))}, 1, cv::Scalar(0), -1);
+  const Outcome specks = run(write_image(dir, "salt.png", salt) + " -o " + dir.path("s.svg") + " --stats " + dir.path("s.json"));
+  ASSERT_EQ(specks.code, 0) << specks.out;
+  const double left = nlohmann::json::parse(std::ifstream(dir.path("s.json")))["ink_left_out"].get<double>();
+  EXPECT_GT(left, 0.25);
+  EXPECT_NE(specks.out.find("of the ink is in no line"), std::string::npos) << specks.out;
 }
 
 } // namespace

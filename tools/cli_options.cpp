@@ -74,7 +74,7 @@ void check_values(const CLI::App& app, const Settings& s) {
       throw Failure{kUsage, std::string(name) + " '" + printable(c, 40) + "': expected #rrggbb"};
   };
   if (s.width_classes < 0 || s.width_classes > 64) throw Failure{kUsage, "--width-classes must be between 0 and 64"};
-  color("--color", s.color);
+  if (s.color != "keep") color("--color", s.color);
   if (!s.background.empty()) color("--background", s.background);
   if (!s.crop.empty()) parse_crop(s.crop);
   otvec::RasterOptions probe;
@@ -201,7 +201,7 @@ void add_options(CLI::App& app, Settings& s) {
   auto* ex = "Exporter";
   app.add_option("--stroke-width", s.stroke_width, "line width in input units, or auto (each line as wide as its ink)")
       ->capture_default_str()->group(ex);
-  app.add_option("--color", s.color, "stroke color #rrggbb")->capture_default_str()->group(ex);
+  app.add_option("--color", s.color, "stroke color #rrggbb, or keep: each line in its ink's colour")->capture_default_str()->group(ex);
   app.add_option("--background", s.background, "page color #rrggbb (default: transparent)")->group(ex);
   app.add_option("--dpi", s.dpi, "input pixels per inch: the drawing's real size (at 96, 1 px of the image is 1 px of "
                                  "the SVG and of the PNG, 0.75 pt of a PDF)")->capture_default_str()->group(ex);
@@ -336,6 +336,7 @@ otvec::VectorizeOptions vectorize_options(const Settings& s) {
   o.mode = s.mode == "gradient" ? otvec::RasterMode::Gradient : otvec::RasterMode::Gray;
   set_polarity_and_threshold(s.invert, s.no_invert, s.threshold, o);
   o.binary = s.binary;
+  o.keep_colour = s.color == "keep";
   o.blur = s.blur;
   o.scharr = s.scharr;
   o.background_radius = s.flatten;
@@ -379,7 +380,8 @@ otvec::ExportOptions export_options(const Settings& s) {
   otvec::ExportOptions xo;
   xo.auto_width = s.stroke_width == "auto";
   if (!xo.auto_width) xo.stroke_width = std::stod(s.stroke_width);  // (checked by parse_command_line)
-  xo.color = s.color;
+  xo.keep_color = s.color == "keep";
+  xo.color = xo.keep_color ? "#000000" : s.color;
   xo.background = s.background;
   xo.dpi = s.dpi;
   xo.debug_layer = s.debug_layer;

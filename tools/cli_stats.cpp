@@ -42,6 +42,7 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
   j["tangential_cost"] = r.tangential_cost;
   j["complete"] = r.complete;
   if (v.image) j["speck_fraction"] = v.speck_fraction;
+  j["ink_left_out"] = v.ink_left_out;  // share of the mass in isolated vertices and filtered edges
   if (v.image) j["inverted"] = v.inverted;  // light ink on a dark page
   j["seconds"] = {{"load", v.seconds_load},
                   {"triangulate", res.stats.seconds_triangulate},

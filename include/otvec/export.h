@@ -58,6 +58,7 @@ struct ExportOptions {
   bool auto_width = false;        //!< each polyline as wide as its ink (see polyline_width)
   int width_classes = 4;          //!< with auto_width, the widths gathered into at most this many classes (0: one a path)
   std::string color = "#000000";  //!< stroke color, #rrggbb
+  bool keep_color = false;        //!< each path in its ink's colour (Reconstruction::edge_colors, when kept); dots in `color`
   std::string background;         //!< page color, #rrggbb; empty: transparent (white for PDF/PS)
   double dpi = 96;                //!< input units per inch: 1 unit = 96/dpi px = 72/dpi pt
   Units units = Units::Px;        //!< the unit of the SVG's width and height; DXF in inches with In, else mm

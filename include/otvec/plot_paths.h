@@ -19,6 +19,7 @@ struct PlotOptions {
   bool auto_width = true;  //!< each path as wide as its ink (polyline_width); false: every path `stroke_width`
   double stroke_width = 1; //!< the width of every path without auto_width, input units
   int width_classes = 4;   //!< with auto_width, the widths gathered into at most this many classes (0: each path its own)
+  bool colors = false;     //!< each path in its ink's colour (r.edge_colors, 16 levels a channel); joins only within one colour
 };
 
 //! What the exporters draw.
@@ -26,6 +27,7 @@ struct PlotPaths {
   std::vector<CurvePath> paths;      //!< in drawing order; a polyline is a path of straight pieces; width: its class's
   std::vector<int> width_class;      //!< for each path, its index in class_widths
   std::vector<double> class_widths;  //!< the stroke width of each class, input units, rounded to 0.001, ascending
+  std::vector<uint32_t> colors;      //!< with PlotOptions::colors, each path's 0xRRGGBB; else empty
   double travel = 0;                 //!< pen-up travel: the sum of the jumps from each path's end to the next one's start
 };
 

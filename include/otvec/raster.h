@@ -43,6 +43,7 @@ struct RasterOptions {
   ThresholdKind threshold_kind = ThresholdKind::None;  //!< how pixels are kept
   double threshold = 0;                         //!< with ThresholdKind::Value, in [0, 1]
   bool binary = false;                          //!< kept pixels get mass 1
+  bool keep_colour = false;                     //!< keep the image's colours (RasterPoints::colour)
   double blur = 0;                              //!< gradient mode: Gaussian blur sigma, pixels (0: none)
   bool scharr = false;                          //!< gradient mode: Scharr instead of Sobel
   double background_radius = 0;                 //!< gray mode: flatten uneven light over this radius, pixels (0: off)
@@ -59,6 +60,15 @@ struct RasterOptions {
 };
 
 //! Points from an image, with the threshold that was used.
+//! An image's colours, kept to draw each stroke in its ink's colour.
+struct ColourImage {
+  int width = 0, height = 0;    //!< pixels of the image the points come from (after crop and scale)
+  double unit = 1;              //!< one of its pixels in frame units (1 / scale)
+  std::vector<uint8_t> rgb;     //!< 3 bytes a pixel, red first, rows top to bottom
+  uint8_t paper[3] = {255, 255, 255};  //!< the paper's colour: each channel's median
+  bool empty() const { return rgb.empty(); }
+};
+
 struct RasterPoints {
   PointSet points;          //!< pixel (col, row) -> (col + 0.5, row + 0.5), y down; frame = the (cropped) image
   double threshold = 0;     //!< the mass threshold applied (Otsu's when asked)
@@ -67,6 +77,7 @@ struct RasterPoints {
   double speck_fraction = 0; //!< with stroke widths: share of kept pixels in specks (blobs no longer than twice their width)
   InkMask mask;             //!< with stroke widths: the kept pixels with their darkness (their mass before pixel area), pinholes filled
   std::vector<std::string> warnings;  //!< what the user should know (a truncated JPEG), each naming the file
+  ColourImage colour;       //!< with RasterOptions::keep_colour: the image's colours
 };
 
 //! \brief Reads an image file (any format OpenCV reads: PNG, JPEG, TIFF, BMP, PGM/PPM, WebP;

@@ -6,6 +6,7 @@
 #include "otvec/geometry.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace otvec {
@@ -58,6 +59,7 @@ struct Reconstruction {
   std::vector<ResultEdge> filtered_edges; //!< solid edges dropped by the relevance threshold
   std::vector<IsolatedVertex> isolated;//!< vertices with mass and no kept edge
   std::vector<Segment> ghost_edges;    //!< triangulation edges carrying no mass (when asked)
+  std::vector<uint32_t> edge_colors;   //!< per kept edge, 0xRRGGBB of its ink (when the colours were kept), else empty
   double cost = 0;             //!< W2 of the plan, Eq. 2.6
   double normal_cost = 0;      //!< sqrt of the normal parts (edges' N^2 and vertices' Eq. 2.3)
   double tangential_cost = 0;  //!< sqrt of the edges' T^2

@@ -73,6 +73,8 @@ struct VectorizeResult {
   bool inverted = false;          //!< images: read as light ink on a dark page
   size_t ink_pixels = 0;          //!< images: pixels above the threshold
   double speck_fraction = 0;      //!< images: share of the ink in specks
+  double ink_left_out = 0;        //!< share of the input's mass in no drawn line (isolated vertices, filtered edges)
+  ColourImage colour;             //!< images with RasterOptions::keep_colour: their colours (the edges' in Reconstruction::edge_colors)
   std::vector<std::string> warnings; //!< what the user should know, each naming the input
   ReconstructOptions engine;      //!< the engine's options as used (defaults resolved)
   ReconstructResult reconstruction; //!< the result and its levels, cleaned up

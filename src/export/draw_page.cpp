@@ -111,8 +111,14 @@ void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions&
     p.begin_layer("lines", "lines", {ink, one && classes ? paths.class_widths[0] * v.scale : 0, 1});
     for (size_t k = 0; k < classes; ++k) {
       if (!one) p.begin_layer("width-" + std::to_string(k + 1), width_label(paths.class_widths[k]), {ink, paths.class_widths[k] * v.scale, 1});
-      for (size_t i = 0; i < paths.paths.size(); ++i)
-        if (paths.width_class[i] == static_cast<int>(k)) draw_path(p, v, paths.paths[i]);
+      for (size_t i = 0; i < paths.paths.size(); ++i) {
+        if (paths.width_class[i] != static_cast<int>(k)) continue;
+        if (!paths.colors.empty()) {
+          const uint32_t c = paths.colors[i];
+          p.color({((c >> 16) & 0xff) / 255.0, ((c >> 8) & 0xff) / 255.0, (c & 0xff) / 255.0});
+        }
+        draw_path(p, v, paths.paths[i]);
+      }
       if (!one) p.end_layer();
     }
     p.end_layer();
@@ -143,6 +149,7 @@ PlotPaths drawn_paths(Format f, const ExportInput& in, const ExportOptions& opt)
   po.auto_width = opt.auto_width;
   po.stroke_width = opt.stroke_width;
   po.width_classes = opt.width_classes;
+  po.colors = opt.keep_color;
   return plot_paths(in.result, po);
 }
 

@@ -49,8 +49,11 @@ public:
   virtual void line_to(Vec2 p) = 0;
   virtual void curve_to(Vec2 c1, Vec2 c2, Vec2 p) = 0;
   virtual void close() = 0;
-  // Strokes the path built since the last stroke in the layer's style.
+  // Strokes the path built since the last stroke in the layer's style (its colour: the last
+  // color() given in the layer, if any).
   virtual void stroke() = 0;
+  // The stroke colour of the next paths of this layer.
+  virtual void color(const Rgb& c) = 0;
   // A filled disc in the layer's colour.
   virtual void dot(Vec2 centre, double radius) = 0;
 };

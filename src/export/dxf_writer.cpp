@@ -114,12 +114,16 @@ void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const Expo
   e.reserve(static_cast<unsigned>(layers.size()));
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   auto grow = [&](double x, double y) { x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y); };
-  auto entity = [&](const char* type, const std::string& layer, const char* subclass) {
-    e.tag(0, type), e.handle(5, e.next()), e.handle(330, kModelRecord), e.tag(100, "AcDbEntity"), e.tag(8, layer), e.tag(100, subclass);
+  auto entity = [&](const char* type, const std::string& layer, const char* subclass, uint32_t rgb = 0, bool colored = false) {
+    e.tag(0, type), e.handle(5, e.next()), e.handle(330, kModelRecord), e.tag(100, "AcDbEntity"), e.tag(8, layer);
+    if (colored) e.tag(420, rgb);  // true colour, 0xRRGGBB
+    e.tag(100, subclass);
   };
   for (size_t i = 0; i < paths.paths.size(); ++i) {
     const CurvePath& c = paths.paths[i];
     const std::string& layer = layers[paths.class_widths.size() <= 1 ? 0 : static_cast<size_t>(paths.width_class[i])];
+    const bool colored = !paths.colors.empty();
+    const uint32_t rgb = colored ? paths.colors[i] : 0;
     if (curves && options.dxf_splines) {
       // k cubic pieces: a cubic B-spline of 3k + 1 control points, every inner knot of
       // multiplicity 3 (a straight piece: control points a third of the way along).
@@ -137,7 +141,7 @@ void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const Expo
         at = p.end;
       }
       const size_t n = c.pieces.size();
-      entity("SPLINE", layer, "AcDbSpline");
+      entity("SPLINE", layer, "AcDbSpline", rgb, colored);
       e.tag(210, 0.0), e.tag(220, 0.0), e.tag(230, 1.0), e.tag(70, c.closed ? 8 + 1 : 8), e.tag(71, 3), e.tag(72, 3 * n + 5);
       e.tag(73, ctrl.size()), e.tag(74, 0);
       for (size_t i = 0; i <= n; ++i)
@@ -153,7 +157,7 @@ void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const Expo
       for (const CurvePiece& p : c.pieces) pts.push_back(p.end);
     }
     if (c.closed && pts.size() > 2) pts.pop_back();  // (closed by the flag)
-    entity("LWPOLYLINE", layer, "AcDbPolyline");
+    entity("LWPOLYLINE", layer, "AcDbPolyline", rgb, colored);
     e.tag(90, pts.size()), e.tag(70, c.closed ? 1 : 0);
     for (const Vec2& q : pts) e.tag(10, X(q.x)), e.tag(20, Y(q.y)), grow(X(q.x), Y(q.y));
   }

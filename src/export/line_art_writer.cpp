@@ -50,6 +50,7 @@ public:
   void curve_to(Vec2 a, Vec2 b, Vec2 p) override { cairo_curve_to(cr_, a.x, a.y, b.x, b.y, p.x, p.y); }
   void close() override { cairo_close_path(cr_); }
   void stroke() override { cairo_stroke(cr_); }
+  void color(const Rgb& c) override { cairo_set_source_rgba(cr_, c.r, c.g, c.b, stack_.empty() ? 1.0 : stack_.back().alpha); }
   void dot(Vec2 c, double r) override {
     cairo_new_sub_path(cr_);
     cairo_arc(cr_, c.x, c.y, r, 0, 2 * M_PI);

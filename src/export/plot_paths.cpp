@@ -106,8 +106,8 @@ void append(CurvePath& to, const CurvePath& from) {
 }
 
 // Pairs of chain ends (2 * chain + 0 at its start, + 1 at its end) joined at shared junctions:
-// at each node, the pairs of ends of one class that continue straightest, greedily.
-std::vector<int> join_ends(const Reconstruction& r, const std::vector<Polyline>& chains, const std::vector<int>& cls) {
+// at each node, the pairs of ends of one class (width, and colour) that continue straightest, greedily.
+std::vector<int> join_ends(const Reconstruction& r, const std::vector<Polyline>& chains, const std::vector<int64_t>& cls) {
   const size_t m = chains.size();
   std::vector<int> partner(2 * m, -1);
   std::vector<std::vector<int>> at(r.vertices.size());
@@ -136,6 +136,19 @@ std::vector<int> join_ends(const Reconstruction& r, const std::vector<Polyline>&
       if (partner[ab.first] < 0 && partner[ab.second] < 0) partner[ab.first] = ab.second, partner[ab.second] = ab.first;
   }
   return partner;
+}
+
+// A chain's colour: its edges' mass-weighted mean, each channel to 16 levels (0x00, 0x11, ... 0xff).
+uint32_t chain_color(const Reconstruction& r, const Polyline& p) {
+  double sum[3] = {0, 0, 0}, m = 0;
+  for (int e : p.edges) {
+    const double w = std::max(r.edges[e].mass, 1e-12);
+    for (int k = 0; k < 3; ++k) sum[k] += w * ((r.edge_colors[e] >> (16 - 8 * k)) & 0xff);
+    m += w;
+  }
+  uint32_t c = 0;
+  for (int k = 0; k < 3; ++k) c = (c << 8) | static_cast<uint32_t>(17 * std::lround(sum[k] / m / 17));
+  return c;
 }
 
 // Closed paths start (and end) at the node nearest the jumps to and from them.
@@ -201,10 +214,18 @@ PlotPaths plot_paths(const Reconstruction& r, const PlotOptions& o) {
   out.class_widths = width_classes(width, length, o.auto_width ? o.width_classes : 1, cls);
 
   // Chains joined into paths: from each free end along its partners, then the cycles left.
-  const std::vector<int> partner = o.join ? join_ends(r, chains, cls) : std::vector<int>(2 * m, -1);
+  const bool colored = o.colors && r.edge_colors.size() == r.edges.size();
+  std::vector<uint32_t> color(m, 0);
+  std::vector<int64_t> key(m);
+  for (size_t c = 0; c < m; ++c) {
+    if (colored) color[c] = chain_color(r, chains[c]);
+    key[c] = (static_cast<int64_t>(cls[c]) << 24) | color[c];
+  }
+  const std::vector<int> partner = o.join ? join_ends(r, chains, key) : std::vector<int>(2 * m, -1);
   std::vector<char> used(m, 0);
   std::vector<CurvePath> joined;
   std::vector<int> joined_class;
+  std::vector<uint32_t> joined_color;
   auto walk = [&](size_t c0, int w0) {
     CurvePath path;
     size_t c = c0;
@@ -225,6 +246,7 @@ PlotPaths plot_paths(const Reconstruction& r, const PlotOptions& o) {
     path.width = out.class_widths[cls[c0]];
     joined.push_back(std::move(path));
     joined_class.push_back(cls[c0]);
+    joined_color.push_back(color[c0]);
   };
   for (size_t c = 0; c < m; ++c)
     for (int w = 0; w < 2 && !used[c]; ++w)
@@ -245,6 +267,7 @@ PlotPaths plot_paths(const Reconstruction& r, const PlotOptions& o) {
     for (int j : po.order) {
       out.paths.push_back(po.reversed[j] ? reversed(joined[members[j]]) : std::move(joined[members[j]]));
       out.width_class.push_back(static_cast<int>(k));
+      if (colored) out.colors.push_back(joined_color[members[j]]);
     }
   }
   if (o.order) rotate_closed(out.paths);

@@ -81,7 +81,9 @@ public:
   void end_layer() override {
     out_ << "</g>\n";
     --depth_;
+    color_.clear();
   }
+  void color(const Rgb& c) override { color_ = hex(c); }
   void background(const Rgb& c) override {
     out_ << "<rect x=\"0\" y=\"0\" width=\"" << num_(w_) << "\" height=\"" << num_(h_) << "\" fill=\"" << hex(c) << "\" stroke=\"none\"/>\n";
   }
@@ -96,7 +98,9 @@ public:
     d_.str("");
     d_.clear();
     if (d.empty()) return;
-    out_ << "<path id=\"p" << ++paths_ << "\" d=\"" << d << "\"/>\n";
+    out_ << "<path id=\"p" << ++paths_ << '"';
+    if (!color_.empty()) out_ << " stroke=\"" << color_ << '"';
+    out_ << " d=\"" << d << "\"/>\n";
   }
   void dot(Vec2 c, double r) override { out_ << "<circle cx=\"" << num_(c.x) << "\" cy=\"" << num_(c.y) << "\" r=\"" << num_(r) << "\"/>\n"; }
   void page(double w, double h) { w_ = w, h_ = h; }
@@ -108,6 +112,7 @@ private:
   double w_ = 0, h_ = 0;
   int depth_ = 0;
   size_t paths_ = 0;
+  std::string color_;  // the next paths' own stroke colour (empty: the layer's)
 };
 
 // The root's width or height: the page in the asked units.

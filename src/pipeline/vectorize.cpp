@@ -1,6 +1,8 @@
 // The pipeline and its defaults: input -> points -> reconstruction -> clean-up.
 #include "otvec/vectorize.h"
 
+#include "pipeline/ink_colours.h"
+
 #include "otvec/errors.h"
 #include "otvec/memory_limit.h"
 
@@ -20,11 +22,16 @@ constexpr double kEngineBytesPerPoint = 400;
 
 // A speckled page: over 8% of the ink in specks (blobs no longer than twice their width).
 constexpr double kSpeckledFraction = 0.08;
+// Above this share of the ink in no line (isolated vertices, filtered edges), a warning says so.
+constexpr double kLeftOutWarning = 0.25;
 // Images stop by a tolerance of 1 px, and 0.6 px on speckled pages, where a tighter fit keeps
 // specks from being drawn into the lines.
 constexpr double kImageTolerance = 1.0, kSpeckledTolerance = 0.6;
 // Groups of edges none of which reaches this relevance are specks chained by short edges.
 constexpr double kImageComponentRelevance = 50, kSpeckledComponentRelevance = 200;
+// ... the stronger component rule only where specks are this share of the ink (salt and pepper):
+// below it, small text and dotted lines are more of the small groups than noise is.
+constexpr double kHeavySpeckFraction = 0.25;
 // Point sets stop by a tolerance of this share of their diagonal.
 constexpr double kPointSetTolerance = 0.004;
 // Without a tolerance given, the tangential one is this many times the normal one.
@@ -69,7 +76,7 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
     eo.max_width = opt.max_width;
   }
   eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
-                           : out.image ? (speckled ? kSpeckledComponentRelevance : kImageComponentRelevance)
+                           : out.image ? (out.speck_fraction > kHeavySpeckFraction ? kSpeckledComponentRelevance : kImageComponentRelevance)
                                        : 0;
   say(opt, std::to_string(points.size()) + " points, reconstructing");
   try {
@@ -110,6 +117,21 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
     for (auto& level : out.reconstruction.levels) fit_curves(level, co, points);
   }
   out.seconds_curves = seconds_between(tidied, Clock::now());
+  if (!out.colour.empty()) {
+    detail::colour_edges(out.reconstruction.result, out.colour);
+    for (auto& level : out.reconstruction.levels) detail::colour_edges(level, out.colour);
+  }
+  // Nothing left out silently: the share of the ink that ends in no drawn line.
+  const Reconstruction& r = out.reconstruction.result;
+  double left = 0;
+  for (const IsolatedVertex& v : r.isolated) left += v.mass;
+  for (const ResultEdge& e : r.filtered_edges) left += e.mass;
+  const double total = out.input.total_mass();
+  out.ink_left_out = total > 0 ? std::min(1.0, left / total) : 0;
+  if (out.image && out.ink_left_out > kLeftOutWarning)
+    out.warnings.push_back(name + ": " + std::to_string(static_cast<int>(std::lround(100 * out.ink_left_out))) +
+                           "% of the ink is in no line (specks and faint edges left out); for small text or dotted "
+                           "lines try --component-relevance 0, and --dots to draw what is left out");
   return out;
 }
 
@@ -122,6 +144,7 @@ VectorizeResult from_raster(RasterPoints rp) {
   out.ink_pixels = rp.kept_pixels;
   out.speck_fraction = rp.speck_fraction;
   out.warnings = std::move(rp.warnings);
+  out.colour = std::move(rp.colour);
   return out;
 }
 

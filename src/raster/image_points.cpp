@@ -422,6 +422,42 @@ RasterPoints points_from_image(cv::Mat img, const std::string& warning, const st
   if (!warning.empty()) out.warnings.push_back(name + ": " + warning);
   out.points.width = frame_w;
   out.points.height = frame_h;
+  if (opt.keep_colour) {
+    cv::Mat bgr;
+    if (img.channels() == 1) {
+      cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
+    } else if (img.channels() == 2) {  // gray and alpha
+      std::vector<cv::Mat> planes;
+      cv::split(img, planes);
+      cv::cvtColor(planes[0], bgr, cv::COLOR_GRAY2BGR);
+    } else if (img.channels() == 4) {
+      cv::cvtColor(img, bgr, cv::COLOR_BGRA2BGR);
+    } else {
+      bgr = img;
+    }
+    cv::Mat bytes;
+    bgr.convertTo(bytes, CV_8UC3, bgr.depth() == CV_16U ? 1.0 / 257 : bgr.depth() == CV_32F ? 255.0 : 1.0);
+    ColourImage& c = out.colour;
+    c.width = bytes.cols;
+    c.height = bytes.rows;
+    c.unit = unit_len;
+    c.rgb.resize(static_cast<size_t>(c.width) * c.height * 3);
+    for (int y = 0; y < bytes.rows; ++y) {
+      const uint8_t* q = bytes.ptr<uint8_t>(y);
+      uint8_t* o = c.rgb.data() + static_cast<size_t>(y) * c.width * 3;
+      for (int x = 0; x < bytes.cols; ++x) o[3 * x] = q[3 * x + 2], o[3 * x + 1] = q[3 * x + 1], o[3 * x + 2] = q[3 * x];
+    }
+    for (int k = 0; k < 3; ++k) c.paper[k] = static_cast<uint8_t>(std::lround(255 * std::clamp(paper[2 - k], 0.0, 1.0)));
+    if (img.channels() < 3) {  // a gray page: its median tone
+      std::array<uint64_t, 256> h{};
+      for (size_t i = 0; i < c.rgb.size(); i += 3) ++h[c.rgb[i]];
+      uint64_t acc = 0;
+      int m = 255;
+      for (int v = 0; v < 256; ++v)
+        if ((acc += h[v]) * 2 >= c.rgb.size() / 3) { m = v; break; }
+      c.paper[0] = c.paper[1] = c.paper[2] = static_cast<uint8_t>(m);
+    }
+  }
   Pixels px(img, opt.polarity == Polarity::LightInk ? 0.0 : 1.0, paper);
 
   // Mass of every pixel, by mode: either computed on the fly from the rows, or from a full map.
