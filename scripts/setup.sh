@@ -12,7 +12,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   python3 python3-numpy python3-scipy
   python3-dev pybind11-dev python3-pytest python3-dask python3-distributed
-  python3-ezdxf inkscape python3-cssselect python3-lxml
+  python3-ezdxf inkscape python3-cssselect python3-lxml python3-skimage
 )
 
 missing=()

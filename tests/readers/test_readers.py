@@ -152,3 +152,15 @@ def test_inkscape_imports_the_dxf_at_the_drawings_size(outputs, tmp_path):
     ours = inkscape_width(outputs / "la02_church.svg")
     theirs = inkscape_width(imported)
     assert theirs == pytest.approx(ours, rel=0.01)
+
+
+PAGE = "/usr/lib/python3/dist-packages/skimage/data/page.png"
+
+
+@pytest.mark.skipif(not os.path.exists(PAGE), reason="scikit-image's data (python3-skimage) is not installed")
+def test_a_scanned_page_of_small_text_keeps_its_ink(tmp_path):
+    # skimage's page.png: small printed text under uneven light; at least 90% of the ink in lines.
+    otvec(PAGE, "-o", tmp_path / "page.svg", "--stats", tmp_path / "page.json")
+    stats = json.loads((tmp_path / "page.json").read_text())
+    assert stats["ink_left_out"] <= 0.10, stats["ink_left_out"]
+    assert stats["edges"] > stats["isolated_vertices"]
