@@ -8,6 +8,6 @@ endforeach()
 target_link_libraries(fuzz_svg PRIVATE otvec::eval)
 # The command line's parsing, with CLI11 (header-only).
 find_package(CLI11 REQUIRED)
-target_sources(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli_options.cpp)
+target_sources(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli_options.cpp ${PROJECT_SOURCE_DIR}/tools/help_text.cpp)
 target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(fuzz_cli PRIVATE CLI11::CLI11)

@@ -9,7 +9,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
   -DOTVEC_SANITIZE=ON -DOTVEC_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j2
 # The property test runs a quarter of its inputs here (1500 runs; all 6000 in the normal suite).
-# CgalAgreement.CostNoWorseThanCgal takes most of the suite's time here (194 s at -O2, 15 s in
-# the Release build): CGAL's exhaustive queue is quadratic.
+# CgalAgreement.CostNoWorseThanCgal leaves out the exhaustive queues here (CGAL's is quadratic:
+# 125 s of the suite's 185 under the sanitizers; all of it runs in the normal suite).
 OTVEC_PROPERTY_INPUTS=25 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2

@@ -18,6 +18,9 @@ otvec_test(transport_cost_test)
 target_include_directories(transport_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's nearest-segment search
 otvec_test(reconstruct_test)
 otvec_test(cgal_agreement_test otvec::eval CGAL::CGAL)
+if(OTVEC_SANITIZE)
+  target_compile_definitions(cgal_agreement_test PRIVATE OTVEC_SANITIZED=1)
+endif()
 otvec_test(raster_test)
 target_include_directories(raster_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's own distance transform
 otvec_test(image_decode_test PNG::PNG JPEG::JPEG)

@@ -51,7 +51,13 @@ TEST(CgalAgreement, CostNoWorseThanCgal) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
+  // Under the sanitizers the exhaustive queues are left out: CGAL's is quadratic, 125 of the
+  // sanitizer suite's 185 s (our exhaustive queue runs there in the property and reconstruct tests).
+#ifdef OTVEC_SANITIZED
+  for (size_t sample : {size_t(10)}) {
+#else
   for (size_t sample : {size_t(10), size_t(0)}) {
+#endif
     std::vector<double> ratios;
     const std::vector<uint64_t> seeds = sample ? std::vector<uint64_t>{3, 4, 5} : std::vector<uint64_t>{3};
     for (const Shape& s : shapes()) {
