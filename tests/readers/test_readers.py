@@ -135,6 +135,11 @@ def test_inkscape_opens_the_svg_at_its_pixel_size(outputs):
     extent = max(xs) - min(xs)
     width = inkscape_width(path)
     assert extent <= width <= extent + widest + 1e-3, (width, extent, widest)
+    # The page in mm (or at another dpi) is the same drawing at its real size.
+    otvec(os.path.join(SAMPLES, "la02_church.png"), "--units", "mm", "-o", outputs / "mm.svg")
+    assert inkscape_width(outputs / "mm.svg") == pytest.approx(width, rel=1e-3)
+    otvec(os.path.join(SAMPLES, "la02_church.png"), "--dpi", "300", "-o", outputs / "300.svg")
+    assert inkscape_width(outputs / "300.svg") == pytest.approx(width * 96 / 300, rel=1e-3)
 
 
 IMPORTER = "/usr/share/inkscape/extensions/dxf_input.py"
