@@ -144,7 +144,7 @@ def test_the_command_line_of_the_batch(pages, tmp_path):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     one = str(pages / "page01.pgm")
     r = subprocess.run([sys.executable, "-m", "otvec.batch", one, "-O", str(tmp_path), "-f", "svg", "-f", "json",
-                        "--workers", "1", "-q", "--", "--tolerance", "1.5", "--no-invert"],
+                        "--workers", "1", "--in-flight", "2", "-q", "--", "--tolerance", "1.5", "--no-invert"],
                        env=env, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     expected = otvec.vectorize(one, tolerance=1.5, no_invert=True)
@@ -153,3 +153,6 @@ def test_the_command_line_of_the_batch(pages, tmp_path):
     r = subprocess.run([sys.executable, "-m", "otvec.batch", one, "-O", str(tmp_path), "--", "--tolerance", "-3"],
                        env=env, capture_output=True, text=True, timeout=300)
     assert r.returncode == 1 and "--tolerance" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "otvec.batch", one, "-O", str(tmp_path), "--in-flight", "0"],
+                       env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "--in-flight" in r.stderr

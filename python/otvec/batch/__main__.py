@@ -45,8 +45,12 @@ def main(argv=None):
     parser.add_argument("-f", "--format", action="append", help="svg (default) pdf ps eps png txt json dxf; repeatable")
     parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a local cluster here)")
     parser.add_argument("--workers", type=int, help="worker processes of the local cluster (default: the cores)")
+    parser.add_argument("--in-flight", type=int, help="tasks submitted at once, topped up as they end "
+                        "(default: 16 a worker thread, at least 32)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress")
     a = parser.parse_args(argv)
+    if a.in_flight is not None and a.in_flight < 1:
+        parser.error("--in-flight must be at least 1")
     try:
         options = otvec_options(own)
         client = a.scheduler
@@ -56,7 +60,7 @@ def main(argv=None):
             client = Client(LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
                                          dashboard_address=":0"))
         report = batch.run(a.inputs, a.output_dir, client=client, formats=a.format or ["svg"],
-                           progress=not a.quiet, **options)
+                           progress=not a.quiet, in_flight=a.in_flight, **options)
     except (TypeError, ValueError) as e:
         sys.stderr.write("otvec batch: %s\n" % e)
         return 1
