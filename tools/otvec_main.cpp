@@ -137,6 +137,7 @@ nlohmann::ordered_json run_one(const Settings& s, const Job& job, bool show_bar)
         std::to_string(secs(t0, t3)) + " s" + (v.inverted ? " (read as light ink on a dark page; --no-invert if not)" : "") + "\n");
   // The stages make the total: what lies between the library's stages and the writing (microseconds) is the export's.
   const double total = secs(t0, t3);
+  if (s.stats.empty()) return {};  // (the statistics draw the paths again: only when asked)
   return stats_json(s, job.input, v, total - v.seconds_load - v.seconds_reconstruct - v.seconds_tidy - v.seconds_curves, total);
 }
 
