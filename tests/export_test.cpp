@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -222,6 +223,21 @@ TEST(Export, CairoFormatsHaveThePageSize) {
   EXPECT_LT(png.at<uint8_t>(10, 20), 100);  // on the square's top side
   EXPECT_LT(png.at<uint8_t>(20, 30), 100);  // on its right side
   EXPECT_GT(png.at<uint8_t>(20, 20), 200);  // inside it
+}
+
+// cairo's limit is the page's size in its own units: a 40,000 px wide page is refused as PNG
+// (and as PDF at 96 dpi, 30,000 pt, it is drawn), and written as SVG.
+TEST(Export, OnlyCairoPagesHaveCairosLimit) {
+  TempDir dir;
+  const Reconstruction r = known_result();
+  const PointSet f = frame(40000, 80);
+  EXPECT_THROW(write_result(dir.path("r.png"), Format::Png, {r, f, "wide"}, {}), InvalidInput);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("r.png")));
+  EXPECT_NO_THROW(write_result(dir.path("r.pdf"), Format::Pdf, {r, f, "wide"}, {}));
+  EXPECT_NO_THROW(write_result(dir.path("r.svg"), Format::Svg, {r, f, "wide"}, {}));
+  ExportOptions at72;
+  at72.dpi = 72;
+  EXPECT_THROW(write_result(dir.path("s.pdf"), Format::Pdf, {r, f, "wide"}, at72), InvalidInput);
 }
 
 // Segments text, JSON and DXF carry the edges.

@@ -32,11 +32,11 @@ View make_view(const ExportInput& in, const ExportOptions& opt, double per_inch)
   View v;
   v.page = page_for(in.input, in.result);
   v.scale = per_inch > 0 ? ipu * per_inch : 1;
-  const double w_pt = v.page.width * ipu * 72, h_pt = v.page.height * ipu * 72;
-  const double limit = 32000 * std::max(1.0, per_inch / 72);
-  if (per_inch > 0 && (v.width() > limit || v.height() > limit))
-    throw InvalidInput("the page would be " + std::to_string(int(w_pt)) + " x " + std::to_string(int(h_pt)) +
-                       " pt, larger than cairo can draw; raise --dpi");
+  // cairo's surfaces end at 32767 units a side (pt for PDF and PS, px for PNG).
+  if (per_inch > 0 && (v.width() > 32000 || v.height() > 32000))
+    throw InvalidInput("the page would be " + std::to_string(static_cast<long long>(v.width())) + " x " +
+                       std::to_string(static_cast<long long>(v.height())) + (per_inch == 72 ? " pt" : " px") +
+                       ", larger than cairo can draw; raise --dpi");
   return v;
 }
 

@@ -157,7 +157,8 @@ std::string result_bytes(Format format, const ExportInput& in, const ExportOptio
 
 void write_result(const std::string& path, Format format, const ExportInput& in, const ExportOptions& opt) {
   // Check the options before touching the file system.
-  detail::make_view(in, opt, format == Format::Png ? 96 : 72);
+  const bool cairo = format == Format::Pdf || format == Format::Ps || format == Format::Eps || format == Format::Png;
+  detail::make_view(in, opt, !cairo ? 0 : format == Format::Png ? 96 : 72);
   if (!(opt.chord_error > 0 && std::isfinite(opt.chord_error))) throw InvalidInput("the chord error must be a number > 0");
   check_caps(opt.round_caps);
   if (!opt.background.empty()) detail::parse_color(opt.background);
