@@ -15,23 +15,17 @@ Rgb parse_color(const std::string& s) {
   return {hex(1), hex(3), hex(5)};
 }
 
-double inches_per_unit(const ExportInput& in, const ExportOptions& opt) {
-  if (!(opt.dpi > 0 && std::isfinite(opt.dpi))) throw InvalidInput("dpi must be > 0");
-  double ipu = 1 / opt.dpi;
-  if (!in.input.has_frame()) {
-    // A point set has no pixel size: give its page a readable size.
-    const Page page = page_for(in.input, in.result);
-    const double side = std::max(page.width, page.height) * ipu * 72;
-    if (side > 4000 || side < 200) ipu *= 1000 / side;
-  }
-  return ipu;
-}
-
 View make_view(const ExportInput& in, const ExportOptions& opt, double per_inch) {
-  const double ipu = inches_per_unit(in, opt);
+  if (!(opt.dpi > 0 && std::isfinite(opt.dpi))) throw InvalidInput("dpi must be > 0");
   View v;
   v.page = page_for(in.input, in.result);
-  v.scale = per_inch > 0 ? ipu * per_inch : 1;
+  v.inches_per_unit = 1 / opt.dpi;
+  if (!in.input.has_frame()) {
+    // A point set has no pixel size: give its page a readable size.
+    const double side = std::max(v.page.width, v.page.height) * v.inches_per_unit * 72;
+    if (side > 4000 || side < 200) v.inches_per_unit *= 1000 / side;
+  }
+  v.scale = per_inch > 0 ? v.inches_per_unit * per_inch : 1;
   // cairo's surfaces end at 32767 units a side (pt for PDF and PS, px for PNG).
   if (per_inch > 0 && (v.width() > 32000 || v.height() > 32000))
     throw InvalidInput("the page would be " + std::to_string(static_cast<long long>(v.width())) + " x " +
@@ -57,18 +51,18 @@ void draw_debug(Painter& p, const View& v, const ExportInput& in) {
   const double px = v.scale;  // one input unit in drawing units
   double max_mass = 0;
   for (const WeightedPoint& q : in.input.points) max_mass = std::max(max_mass, q.mass);
-  p.begin_layer("debug-points", "input points", {{0.45, 0.45, 0.45}, 0, 0.6});
+  p.begin_layer("debug-points", "input points", {Style::Paint::Fill, {0.45, 0.45, 0.45}, 0, 0.6});
   for (const WeightedPoint& q : in.input.points) p.dot(v.map({q.x, q.y}), std::max(0.15, 0.6 * std::sqrt(q.mass / max_mass)) * px);
   p.end_layer();
-  p.begin_layer("debug-ghost-edges", "ghost edges", {{0.8, 0.8, 0.8}, 0.3 * px, 1});
+  p.begin_layer("debug-ghost-edges", "ghost edges", {Style::Paint::Stroke, {0.8, 0.8, 0.8}, 0.3 * px, 1});
   for (const Segment& s : r.ghost_edges) segment(p, v, s.a, s.b);
   p.stroke();
   p.end_layer();
-  p.begin_layer("debug-filtered-edges", "filtered edges", {{0.85, 0.1, 0.1}, 1.2 * px, 1});
+  p.begin_layer("debug-filtered-edges", "filtered edges", {Style::Paint::Stroke, {0.85, 0.1, 0.1}, 1.2 * px, 1});
   draw_edges(p, v, r, r.filtered_edges);
   p.stroke();
   p.end_layer();
-  p.begin_layer("debug-kept-edges", "kept edges", {{0.1, 0.65, 0.2}, 1.2 * px, 1});
+  p.begin_layer("debug-kept-edges", "kept edges", {Style::Paint::Stroke, {0.1, 0.65, 0.2}, 1.2 * px, 1});
   draw_edges(p, v, r, r.edges);
   p.stroke();
   p.end_layer();
@@ -108,9 +102,9 @@ void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions&
     // One layer of lines, or one a width class when there are several.
     const size_t classes = paths.class_widths.size();
     const bool one = classes <= 1;
-    p.begin_layer("lines", "lines", {ink, one && classes ? paths.class_widths[0] * v.scale : 0, 1});
+    p.begin_layer("lines", "lines", {Style::Paint::Stroke, ink, one && classes ? paths.class_widths[0] * v.scale : 0, 1});
     for (size_t k = 0; k < classes; ++k) {
-      if (!one) p.begin_layer("width-" + std::to_string(k + 1), width_label(paths.class_widths[k]), {ink, paths.class_widths[k] * v.scale, 1});
+      if (!one) p.begin_layer("width-" + std::to_string(k + 1), width_label(paths.class_widths[k]), {Style::Paint::Stroke, ink, paths.class_widths[k] * v.scale, 1});
       for (size_t i = 0; i < paths.paths.size(); ++i) {
         if (paths.width_class[i] != static_cast<int>(k)) continue;
         if (!paths.colors.empty()) {
@@ -127,7 +121,7 @@ void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions&
     double max_mass = 0;
     for (const IsolatedVertex& iv : r.isolated) max_mass = std::max(max_mass, iv.mass);
     const double base = std::max(opt.auto_width ? 1.0 : opt.stroke_width, 1.0);
-    p.begin_layer("dots", "isolated vertices", {ink, 0, 1});
+    p.begin_layer("dots", "isolated vertices", {Style::Paint::Fill, ink, 0, 1});
     for (const IsolatedVertex& iv : r.isolated) {
       if (iv.mass < opt.min_isolated_mass || !(max_mass > 0)) continue;
       // Area proportional to mass: the heaviest dot is twice the stroke width across.

@@ -18,24 +18,24 @@ Rgb parse_color(const std::string& s);
 // Input coordinates to the drawing's units.
 struct View {
   Page page;
-  double scale = 1;  // drawing units per input unit
+  double scale = 1;           // drawing units per input unit
+  double inches_per_unit = 1; // the drawing's real size: 1 / dpi, and for a point set (no pixels)
+                              // what makes its page 200 to 4000 pt on its longer side
   double width() const { return page.width * scale; }
   double height() const { return page.height * scale; }
   Vec2 map(Vec2 p) const { return {(p.x - page.x0) * scale, (p.y - page.y0) * scale}; }
 };
 
-// Inches per input unit: 1 / dpi, and for a point set (no pixels) what makes its page 200 to
-// 4000 pt on its longer side. \throw InvalidInput for a dpi that is not > 0
-double inches_per_unit(const ExportInput& in, const ExportOptions& options);
-
 // The view at `per_inch` drawing units an inch (72: pt, 96: px); 0: drawing units are input units.
-// \throw InvalidInput when the page would be beyond what cairo can draw
+// \throw InvalidInput for a dpi that is not > 0, or a page beyond what cairo can draw
 View make_view(const ExportInput& in, const ExportOptions& options, double per_inch);
 
 // A layer's shared style: what its paths or dots are drawn with unless they say otherwise.
 struct Style {
+  enum class Paint { None, Stroke, Fill };
+  Paint paint = Paint::None;  // strokes paths, fills dots, or neither (a background)
   Rgb color;
-  double width = 0;  // stroke width, drawing units (0: the layer fills dots)
+  double width = 0;  // stroke width, drawing units (0: set by the layers inside)
   double alpha = 1;
 };
 

@@ -59,6 +59,7 @@ public:
 
 private:
   void use(const Style& s) {
+    if (s.paint == Style::Paint::None) return;
     cairo_set_source_rgba(cr_, s.color.r, s.color.g, s.color.b, s.alpha);
     if (s.width > 0) cairo_set_line_width(cr_, s.width);
   }

@@ -64,14 +64,11 @@ public:
   SvgPainter(std::ostream& out, const Numbers& num) : out_(out), num_(num) {}
   void begin_layer(const std::string& id, const std::string& label, const Style& s) override {
     out_ << "<g id=\"" << id << "\" inkscape:groupmode=\"layer\" inkscape:label=\"" << xml(label) << '"';
-    if (id == "background") {
-    } else if (s.width > 0) {
-      if (depth_ == 0) out_ << " fill=\"none\" stroke=\"" << hex(s.color) << '"';
-      out_ << " stroke-width=\"" << num_(s.width) << '"';
+    if (s.paint == Style::Paint::Stroke) {
+      if (depth_ == 0) out_ << " fill=\"none\" stroke=\"" << hex(s.color) << '"';  // (layers inside inherit them)
+      if (s.width > 0) out_ << " stroke-width=\"" << num_(s.width) << '"';
       if (s.alpha < 1) out_ << " stroke-opacity=\"" << num_(s.alpha) << '"';
-    } else if (id == "lines") {
-      out_ << " fill=\"none\" stroke=\"" << hex(s.color) << '"';
-    } else {
+    } else if (s.paint == Style::Paint::Fill) {
       out_ << " fill=\"" << hex(s.color) << "\" stroke=\"none\"";
       if (s.alpha < 1) out_ << " fill-opacity=\"" << num_(s.alpha) << '"';
     }
@@ -134,7 +131,7 @@ void write_svg(std::ostream& out, const ExportInput& in, const ExportOptions& op
   if (opt.round_caps != "round" && opt.round_caps != "butt" && opt.round_caps != "square")
     throw InvalidInput("line caps '" + opt.round_caps + "' are not round, butt or square");
   const View v = make_view(in, opt, 0);
-  const double ipu = inches_per_unit(in, opt);
+  const double ipu = v.inches_per_unit;
   const Numbers num(std::hypot(v.width(), v.height()));
   const PlotPaths paths = drawn_paths(Format::Svg, in, opt);
   const std::string name = in.source_name == "-" ? "stdin" : std::filesystem::path(in.source_name).filename().string();
