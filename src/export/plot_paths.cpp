@@ -71,10 +71,9 @@ std::vector<double> width_classes(const std::vector<double>& w, const std::vecto
     for (double& c : centre) c = round3(c);
     centre.erase(std::unique(centre.begin(), centre.end()), centre.end());
   }
-  for (size_t i = 0; i < n; ++i) {
-    size_t c = 0;
-    for (size_t k = 1; k < centre.size(); ++k)
-      if (std::abs(w[i] - centre[k]) < std::abs(w[i] - centre[c])) c = k;
+  for (size_t i = 0; i < n; ++i) {  // the nearest centre (ascending: beside where w[i] would go)
+    size_t c = static_cast<size_t>(std::lower_bound(centre.begin(), centre.end(), w[i]) - centre.begin());
+    if (c == centre.size() || (c > 0 && w[i] - centre[c - 1] <= centre[c] - w[i])) --c;
     cls[i] = static_cast<int>(c);
   }
   return centre;
