@@ -392,6 +392,17 @@ TEST(Raster, ColourLinesAreInkWhateverTheirLuminance) {
     EXPECT_GT(near_line, 0.9 * rp.points.points.size()) << c.ink;
     EXPECT_GT(mass, 0.6 * 3 * 260) << c.ink;  // most of the line's area as full ink
   }
+  // A red line on a transparent page (its pixels black with alpha 0, as many PNGs have them):
+  // the page is white under them, the line ink.
+  cv::Mat clear(200, 300, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  cv::line(clear, {20, 100}, {280, 100}, cv::Scalar(0, 0, 255, 255), 3);
+  const RasterPoints rp = read_image_points(write_image(dir, "clear.png", clear), otvec::default_raster_options());
+  double mass = 0;
+  size_t near_line = 0;
+  for (const WeightedPoint& p : rp.points.points) near_line += std::abs(p.y - 100) < 4, mass += p.mass;
+  EXPECT_FALSE(rp.inverted);
+  EXPECT_GT(near_line, 0.9 * rp.points.points.size());
+  EXPECT_GT(mass, 0.6 * 3 * 260);
 }
 
 // Stroke widths from the distance transform, and contraction onto the centreline.

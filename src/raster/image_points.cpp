@@ -85,11 +85,17 @@ std::array<double, 3> paper_colour(const cv::Mat& img) {
   for (int r = 0; r < img.rows; ++r)
     for (int x = 0; x < img.cols; ++x)
       for (int k = 0; k < 3; ++k) {
-        double v = 0;
-        switch (img.depth()) {
-          case CV_8U: v = unit(img.ptr<uint8_t>(r)[x * c + k]); break;
-          case CV_16U: v = unit(img.ptr<uint16_t>(r)[x * c + k]); break;
-          default: v = unit(img.ptr<float>(r)[x * c + k]); break;
+        auto at = [&](int channel) {
+          switch (img.depth()) {
+            case CV_8U: return unit(img.ptr<uint8_t>(r)[x * c + channel]);
+            case CV_16U: return unit(img.ptr<uint16_t>(r)[x * c + channel]);
+            default: return unit(img.ptr<float>(r)[x * c + channel]);
+          }
+        };
+        double v = at(k);
+        if (c == 4) {  // over white, as the page is under transparent pixels
+          const double a = std::clamp(at(3), 0.0, 1.0);
+          v = a * v + (1 - a);
         }
         ++hist[k][bin_of(std::isnan(v) ? 0 : v)];
       }
@@ -153,7 +159,11 @@ struct Pixels {
       if (c == 1) lum = unit(p[0]);
       else if (c == 2) { lum = unit(p[0]); alpha = unit(p[1]); }
       else {
-        const double b = unit(p[0]), g = unit(p[1]), r = unit(p[2]);
+        double b = unit(p[0]), g = unit(p[1]), r = unit(p[2]);
+        if (c == 4) {  // transparent pixels are page: each channel over the page tone
+          alpha = std::clamp(unit(p[3]), 0.0, 1.0);
+          b = alpha * b + (1 - alpha) * page, g = alpha * g + (1 - alpha) * page, r = alpha * r + (1 - alpha) * page;
+        }
         lum = 0.114 * b + 0.587 * g + 0.299 * r;  // BGR
         if (colour) {
           const double paper_lum = 0.114 * paper[0] + 0.587 * paper[1] + 0.299 * paper[2];
@@ -161,13 +171,13 @@ struct Pixels {
           const double chroma = std::max({std::abs(b - paper[0] - dl), std::abs(g - paper[1] - dl), std::abs(r - paper[2] - dl)}) - kChromaNoise;
           if (chroma > std::abs(dl)) lum = paper_lum + (dl > 0 ? chroma : -chroma);
         }
-        if (c == 4) alpha = unit(p[3]);
       }
-      if (std::isnan(lum) || std::isnan(alpha)) lum = alpha = 0;  // a float image's missing value: page
+      if (std::isnan(lum) || std::isnan(alpha)) lum = page, alpha = 0;  // a float image's missing value: page
       lum = std::clamp(lum, 0.0, 1.0);
       alpha = std::clamp(alpha, 0.0, 1.0);
-      // Transparent pixels are page: composite over the page tone (white, or black for light ink).
-      if (alpha < 1) lum = alpha * lum + (1 - alpha) * page;
+      // Transparent pixels are page: composite over the page tone (white, or black for light ink);
+      // colour pixels were, channel by channel.
+      if (c == 2 && alpha < 1) lum = alpha * lum + (1 - alpha) * page;
       fn(x, lum, alpha);
     }
   }
