@@ -4,6 +4,7 @@
 //! segments (Schneider's least-squares fit, Graphics Gems 1990), smooth (G1) where the polyline
 //! bends gently and sharp at its corners, its ends and junctions where they were.
 
+#include "otvec/polylines.h"
 #include "otvec/reconstruction.h"
 
 #include <span>
@@ -26,6 +27,10 @@ struct CurveOptions {
 //! not marked a corner the tangents of the two pieces are parallel.
 //! \param ink the points r was made from (empty: the polylines are fitted)
 void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const WeightedPoint> ink = {});
+
+//! \brief A polyline of r as a path of straight pieces (control points at each piece's ends,
+//! every node a corner); closed when the polyline is, its width left 0.
+CurvePath polyline_path(const Reconstruction& r, const Polyline& polyline);
 
 //! \brief Points along a path, each piece cut into chords no farther than `chord_error` from it
 //! (straight pieces are one chord); the first point is the path's start.

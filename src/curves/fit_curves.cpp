@@ -550,19 +550,27 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
                                 c.pieces.size() == p.edges.size();
       if (was_polyline) continue;
       any = true;
-      c.start = r.vertices[static_cast<size_t>(p.vertices[0])];
-      c.pieces.clear();
-      for (size_t i = 1; i <= p.edges.size(); ++i) {
-        CurvePiece q;
-        q.c1 = i == 1 ? c.start : c.pieces.back().end;
-        q.end = q.c2 = r.vertices[static_cast<size_t>(p.vertices[i % p.vertices.size()])];
-        q.straight = true;
-        q.corner = true;
-        c.pieces.push_back(q);
-      }
+      CurvePath straight = polyline_path(r, p);
+      c.start = straight.start;
+      c.pieces = std::move(straight.pieces);
     }
     if (!any) break;
   }
+}
+
+CurvePath polyline_path(const Reconstruction& r, const Polyline& p) {
+  CurvePath c;
+  c.start = r.vertices[static_cast<size_t>(p.vertices[0])];
+  c.closed = p.closed;
+  for (size_t i = 1; i <= p.edges.size(); ++i) {
+    CurvePiece q;
+    q.c1 = i == 1 ? c.start : c.pieces.back().end;
+    q.end = q.c2 = r.vertices[static_cast<size_t>(p.vertices[i % p.vertices.size()])];
+    q.straight = true;
+    q.corner = true;
+    c.pieces.push_back(q);
+  }
+  return c;
 }
 
 size_t curve_nodes(const std::vector<CurvePath>& paths) {

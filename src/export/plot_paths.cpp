@@ -2,6 +2,7 @@
 #include "otvec/plot_paths.h"
 
 #include "export/pen_order.h"
+#include "otvec/curves.h"
 #include "otvec/polylines.h"
 
 #include <algorithm>
@@ -82,22 +83,6 @@ std::vector<double> width_classes(const std::vector<double>& w, const std::vecto
 Vec2 unit(Vec2 a, Vec2 b) {
   const double d = dist(a, b);
   return d > 0 ? Vec2{(b.x - a.x) / d, (b.y - a.y) / d} : Vec2{};
-}
-
-// A polyline as a path of straight pieces.
-CurvePath straight_path(const Reconstruction& r, const Polyline& p) {
-  CurvePath c;
-  c.start = r.vertices[p.vertices[0]];
-  for (size_t i = 1; i <= p.vertices.size(); ++i) {
-    if (i == p.vertices.size() && !p.closed) break;
-    const Vec2 e = r.vertices[p.vertices[i % p.vertices.size()]];
-    CurvePiece q;
-    q.c1 = q.c2 = q.end = e;
-    q.straight = true;
-    c.pieces.push_back(q);
-  }
-  c.closed = p.closed;
-  return c;
 }
 
 void append(CurvePath& to, const CurvePath& from) {
@@ -184,7 +169,6 @@ CurvePath reversed(const CurvePath& p) {
     b.c2 = a.c1;
     b.end = k > 0 ? p.pieces[k - 1].end : p.start;
     b.corner = k > 0 ? p.pieces[k - 1].corner : p.closed && p.pieces.back().corner;
-    if (b.straight) b.c1 = b.c2 = b.end;
     q.pieces.push_back(b);
   }
   return q;
@@ -203,7 +187,7 @@ PlotPaths plot_paths(const Reconstruction& r, const PlotOptions& o) {
   std::vector<CurvePath> paths(m);
   std::vector<double> width(m), length(m);
   for (size_t c = 0; c < m; ++c) {
-    paths[c] = curves ? r.curves[c] : straight_path(r, chains[c]);
+    paths[c] = curves ? r.curves[c] : polyline_path(r, chains[c]);
     width[c] = o.auto_width ? (curves ? r.curves[c].width : polyline_width(r, chains[c])) : o.stroke_width;
     if (!(width[c] > 0)) width[c] = 1.0;
     for (size_t i = 1; i < chains[c].vertices.size(); ++i)
