@@ -15,6 +15,8 @@ namespace otvec {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// A piece's samples lie within the tolerance RMS and each within 1.25 times it (0.5 px on images).
+constexpr double kPeak = 1.25 * 0.5;
 
 VectorizeResult run_on(const cv::Mat& gray) {
   PixelView view;
@@ -58,7 +60,8 @@ TEST(Curves, CircleIsFewPiecesOnTheCircle) {
   EXPECT_LE(pieces(r), 8u);  // a circle is four cubics to 0.03% of its radius
   size_t polygon = r.vertices.size();
   EXPECT_LT(pieces(r), polygon);
-  // Within 0.3 px RMS, and 0.5 px everywhere: the contracted ink itself wanders by about 0.3 px.
+  // Within 0.3 px RMS (the contracted ink itself wanders by about 0.3 px), and everywhere within
+  // the fit's own bound: 1.25 times the 0.5 px tolerance.
   double worst = 0, sq = 0;
   const std::vector<Vec2> pts = dense(r);
   for (const Vec2& p : pts) {
@@ -67,7 +70,7 @@ TEST(Curves, CircleIsFewPiecesOnTheCircle) {
     sq += e * e;
   }
   EXPECT_LT(std::sqrt(sq / pts.size()), 0.3) << "pieces " << pieces(r) << ", polygon vertices " << polygon;
-  EXPECT_LT(worst, 0.5);
+  EXPECT_LT(worst, kPeak);
 }
 
 TEST(Curves, SpiralIsFewPiecesOnTheSpiral) {
@@ -89,7 +92,7 @@ TEST(Curves, SpiralIsFewPiecesOnTheSpiral) {
   // two ends, where the stroke's round caps end it.
   std::vector<std::pair<double, double>> spiral;
   for (double t = 0; t <= 6 * kPi; t += 0.0005) spiral.push_back(at(t));
-  double worst = 0, sq = 0;
+  double worst = 0, sq = 0, worst_t = 0;
   size_t counted = 0;
   for (const Vec2& p : dense(r)) {
     double best = 1e9;
@@ -99,13 +102,14 @@ TEST(Curves, SpiralIsFewPiecesOnTheSpiral) {
       if (d < best) best = d, k = i;
     }
     if (k < 200 || k + 200 >= spiral.size()) continue;
+    if (best > worst) worst_t = static_cast<double>(k) * 0.0005;
     worst = std::max(worst, best);
     sq += best * best;
     ++counted;
   }
   ASSERT_GT(counted, 1000u);
   EXPECT_LT(std::sqrt(sq / counted), 0.3) << "pieces " << pieces(r);
-  EXPECT_LT(worst, 0.5);
+  EXPECT_LT(worst, kPeak) << "at theta " << worst_t;
 }
 
 TEST(Curves, SquareKeepsItsFourCorners) {
@@ -191,6 +195,24 @@ TEST(Curves, FitPolylineDirectly) {
     }
     EXPECT_LT(best, CurveOptions{}.tolerance) << v.x << "," << v.y;
   }
+}
+
+// Ink of another stroke within reach (a second ridge 7 px beside a 12 px wide stroke, or specks)
+// does not pull the curve off its own stroke's ink.
+TEST(Curves, InkOfAStrokeBesideDoesNotPullTheCurve) {
+  // Half a circle of radius 100 as a polyline, its ink on the circle and, over 40 degrees, a
+  // second ridge 7 px outside it.
+  Reconstruction r;
+  for (int i = 0; i <= 18; ++i) r.vertices.push_back({100 * std::cos(i * kPi / 18), 100 * std::sin(i * kPi / 18)});
+  for (int i = 0; i < 18; ++i) r.edges.push_back({i, i + 1, 50, 0, 0, 0, 12});
+  std::vector<WeightedPoint> ink;
+  for (double t = 0; t <= kPi; t += 0.005) ink.push_back({100 * std::cos(t), 100 * std::sin(t), 1});
+  for (double t = kPi / 3; t <= kPi / 3 + 2 * kPi / 9; t += 0.005) ink.push_back({107 * std::cos(t), 107 * std::sin(t), 1});
+  fit_curves(r, CurveOptions{}, ink);
+  ASSERT_EQ(r.curves.size(), 1u);
+  double worst = 0;
+  for (const Vec2& p : flatten_curve(r.curves[0], 0.01)) worst = std::max(worst, std::abs(std::hypot(p.x, p.y) - 100));
+  EXPECT_LT(worst, kPeak);  // (averaged with the second ridge: 3.9 px)
 }
 
 // The clean-up leaves no two edges crossing; the curves keep it so (checked with CGAL's exact

@@ -15,16 +15,18 @@ namespace otvec {
 //! How curves are fitted.
 struct CurveOptions {
   //! A polyline vertex turning by more than this many degrees is a corner (the fit is cut there).
-  double corner_angle = 35;
-  //! Max distance of the curve from the ink (averaged along the stroke), or without ink from the polyline, input units.
+  double corner_angle = 30;
+  //! RMS distance of each piece from the ink (averaged along the stroke), or without ink from the
+  //! polyline, input units; no sample farther than 1.25 times it.
   double tolerance = 0.5;
 };
 
 //! \brief Fits r.curves to r's polylines (chain_polylines' order), replacing what was there.
 //! Every path starts at its polyline's first vertex and ends at its last, and is cut at its
 //! corners; between them the curve follows the ink (each ink point counted for its nearest
-//! edge, averaged along the stroke) within `tolerance`, or without ink the polyline; at a node
-//! not marked a corner the tangents of the two pieces are parallel.
+//! edge, averaged along the stroke) within `tolerance` in as few pieces as it allows, or
+//! without ink the polyline; at a node not marked a corner the tangents of the two pieces are
+//! parallel.
 //! \param ink the points r was made from (empty: the polylines are fitted)
 void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const WeightedPoint> ink = {});
 

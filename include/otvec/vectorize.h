@@ -54,7 +54,7 @@ struct VectorizeOptions {
   ReconstructOptions engine;
   bool curves = false;                //!< fit curves to the result and its levels (curves.h)
   double corner_angle = CurveOptions{}.corner_angle;  //!< ... cut at vertices turning by more, degrees
-  //! ... within this distance of the ink (or the polylines), input units; < 0: automatic, that is 0.5 px for
+  //! ... within this RMS distance of the ink (or the polylines), input units; < 0: automatic, that is 0.5 px for
   //! images, and for point sets half the engine's tolerance
   double curve_tolerance = -1;
   size_t max_points = 0;              //!< point sets: keep a seeded random subset of at most this many (0: all)

@@ -1,8 +1,9 @@
 // The curve stage: polylines -> cubic Bezier pieces and straight segments. Each polyline is cut
 // at its corners; a run between corners that stays within the tolerance of its chord is one
-// straight segment, any other is fitted by Schneider's least-squares method (chord-length
-// parameters, Newton reparameterization, split at the worst point with a shared tangent there),
-// so the pieces meet with tangent continuity inside a run.
+// straight segment, any other is cut into as few cubics as fit the ink: each reaching as far as
+// one can (Schneider's least-squares fit with chord-length parameters and Newton
+// reparameterization), then each meeting moved to where its two pieces fit best; the pieces
+// share the ink's direction where they meet, so they meet with tangent continuity.
 #include "otvec/curves.h"
 
 #include "curves/curve_crossings.h"
@@ -31,17 +32,25 @@ constexpr double kPi = 3.14159265358979323846;
 // The fit passes near the polyline's vertices (where the engine put them, on the ink); the
 // middles of its edges (which cut inside a bend) are only held to this many tolerances.
 constexpr double kMiddleSlack = 2;
-// Newton reparameterizations tried before a split, when the error is within this many
-// tolerances (Schneider's "iteration error").
+// Newton reparameterizations tried on a piece whose error is within this many tolerances
+// (Schneider's "iteration error").
 constexpr int kNewtonRounds = 4;
 constexpr double kIterationFactor = 4;
-// Splits stop at this depth.
-constexpr int kMaxDepth = 24;
+// A piece fits when its samples lie within the tolerance on average (RMS) and within this many
+// tolerances each.
+constexpr double kPeakPerTolerance = 1.25;
+// A piece stops reaching farther after this many ends in a row that no cubic fits.
+constexpr int kFarthestMisses = 3;
+// Then each meeting of two pieces moves by up to this many samples, this many times round.
+constexpr size_t kBalanceShift = 3;
+constexpr int kBalanceRounds = 2;
 // The tangent where a run is split: from the samples this far on either side, input units.
 constexpr double kTangentReach = 2;
+// Where two pieces meet, their tangent is the ink's direction over this arc length either side.
+constexpr double kJoinReach = 12;
 // The ink is fitted from this many stroke widths (and at least this many input units) away
 // from a run's ends: at a corner, a junction or an end its ridge turns off the stroke's course.
-constexpr double kEndMarginPerWidth = 0.5, kMinEndMargin = 1;
+constexpr double kEndMarginPerWidth = 1.5, kMinEndMargin = 1;
 // Corners are turns measured between points this far (or a stroke width, if more) before and
 // after a vertex, input units.
 constexpr double kCornerWindow = 3;
@@ -70,45 +79,65 @@ struct Cubic {
 };
 
 // Samples d_ of a run, in order: strict ones (the ink's, or the polyline's vertices) that the
-// least-squares fit goes through and splits happen at, and loose ones (the middles of the
+// least-squares fit goes through and pieces meet at, and loose ones (the middles of the
 // polyline's edges, which cut inside a bend) only held to kMiddleSlack tolerances.
 class Fitter {
  public:
   Fitter(const std::vector<Vec2>& d, const std::vector<char>& strict, double tolerance, std::vector<CurvePiece>& out)
       : d_(d), strict_(strict), tol2_(tolerance * tolerance), out_(out) {}
 
-  // Fits d_[first..last] (both strict) with the unit tangents t1 (leaving d_[first]) and t2
-  // (at d_[last], pointing back into the run); the last piece ends at d_[last].
-  void fit(int first, int last, Vec2 t1, Vec2 t2, int depth) {
-    bool inner = false;  // a strict sample to split at
-    for (int i = first + 1; i < last && !inner; ++i) inner = strict_[i] != 0;
-    if (!inner || depth >= kMaxDepth) {
-      const double a = norm(d_[last] - d_[first]) / 3;
-      emit({d_[first], d_[first] + a * t1, d_[last] + a * t2, d_[last]});
-      return;
-    }
-    std::vector<double> u = chord_parameters(first, last);
-    Cubic c = generate(first, last, u, t1, t2);
-    int split = 0;
-    double err = max_error(first, last, c, u, split);
-    if (err <= tol2_) {
-      emit(c);
-      return;
-    }
-    if (err <= kIterationFactor * kIterationFactor * tol2_) {
-      for (int round = 0; round < kNewtonRounds; ++round) {
-        reparameterize(first, last, c, u);
-        c = generate(first, last, u, t1, t2);
-        err = max_error(first, last, c, u, split);
-        if (err <= tol2_) {
-          emit(c);
-          return;
-        }
+  // Fits the whole run with the unit tangents t1 (leaving d_.front()) and t2 (at d_.back(),
+  // pointing back into the run) in as few pieces as the tolerance allows, each reaching as far
+  // as one cubic can from where the last ended (the tangent where two meet: the samples'
+  // direction there, so they meet smoothly).
+  void fit_farthest(Vec2 t1, Vec2 t2) {
+    const int last = static_cast<int>(d_.size()) - 1;
+    std::vector<int> joins;  // the strict samples, where pieces may meet
+    for (int i = 0; i <= last; ++i)
+      if (strict_[i] || i == 0 || i == last) joins.push_back(i);
+    const size_t nj = joins.size();
+    std::vector<Vec2> tangent(nj);
+    for (size_t k = 1; k + 1 < nj; ++k) tangent[k] = join_tangent(joins[k]);
+    auto leave = [&](size_t k) { return k == 0 ? t1 : -1 * tangent[k]; };
+    auto arrive = [&](size_t k) { return k + 1 == nj ? t2 : tangent[k]; };
+    auto piece = [&](size_t from, size_t to, Cubic& c, double& mean) {
+      return fits(joins[from], joins[to], leave(from), arrive(to), c, mean);
+    };
+    // Each piece as far as it reaches.
+    std::vector<size_t> cut{0};
+    while (cut.back() + 1 < nj) {
+      const size_t at = cut.back();
+      size_t reach = at + 1;
+      int misses = 0;
+      Cubic c;
+      double mean = 0;
+      for (size_t k = at + 1; k < nj && misses < kFarthestMisses; ++k) {
+        if (piece(at, k, c, mean)) reach = k, misses = 0;
+        else ++misses;
       }
+      cut.push_back(reach);
     }
-    const Vec2 tc = split_tangent(first, last, split);
-    fit(first, split, t1, tc, depth + 1);
-    fit(split, last, -1 * tc, t2, depth + 1);
+    // Then each meeting moves to where the worse of its two pieces fits best.
+    for (int round = 0; round < kBalanceRounds; ++round)
+      for (size_t i = 1; i + 1 < cut.size(); ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        size_t to = cut[i];
+        const size_t lo = std::max(cut[i - 1] + 1, cut[i] > kBalanceShift ? cut[i] - kBalanceShift : 0);
+        const size_t hi = std::min(cut[i + 1] - 1, cut[i] + kBalanceShift);
+        for (size_t k = lo; k <= hi; ++k) {
+          Cubic c;
+          double a = 0, b = 0;
+          if (!piece(cut[i - 1], k, c, a) || !piece(k, cut[i + 1], c, b)) continue;
+          if (std::max(a, b) < best) best = std::max(a, b), to = k;
+        }
+        cut[i] = to;
+      }
+    for (size_t i = 0; i + 1 < cut.size(); ++i) {
+      Cubic c;
+      double mean = 0;
+      if (!piece(cut[i], cut[i + 1], c, mean)) c = chord_cubic(joins[cut[i]], joins[cut[i + 1]], leave(cut[i]), arrive(cut[i + 1]));
+      emit(c);
+    }
   }
 
  private:
@@ -120,12 +149,78 @@ class Fitter {
     out_.push_back(p);
   }
 
+  // The cubic from d_[first] to d_[last] with handles a third of the chord along t1 and t2.
+  Cubic chord_cubic(int first, int last, Vec2 t1, Vec2 t2) const {
+    const double a = norm(d_[last] - d_[first]) / 3;
+    return {d_[first], d_[first] + a * t1, d_[last] + a * t2, d_[last]};
+  }
+
+  // Whether one cubic with these end tangents fits d_[first..last] within the tolerance (after
+  // Newton reparameterization when it is near); c: that cubic.
+  bool fits(int first, int last, Vec2 t1, Vec2 t2, Cubic& c, double& mean) const {
+    std::vector<double> u = chord_parameters(first, last);
+    c = generate(first, last, u, t1, t2);
+    double err = errors(first, last, c, u, mean);
+    if (err <= kPeakPerTolerance * kPeakPerTolerance * tol2_ && mean <= tol2_) return true;
+    if (err > kIterationFactor * kIterationFactor * tol2_) return false;
+    for (int round = 0; round < kNewtonRounds; ++round) {
+      reparameterize(first, last, c, u);
+      c = generate(first, last, u, t1, t2);
+      err = errors(first, last, c, u, mean);
+      if (err <= kPeakPerTolerance * kPeakPerTolerance * tol2_ && mean <= tol2_) return true;
+    }
+    return false;
+  }
+
+  // The largest squared distance from an interior sample to the curve at its parameter (a loose
+  // one's counted kMiddleSlack times less), and (mean) their mean.
+  double errors(int first, int last, const Cubic& c, const std::vector<double>& u, double& mean) const {
+    double worst = 0, sum = 0;
+    for (int i = first + 1; i < last; ++i) {
+      const Vec2 e = c.at(u[i - first]) - d_[i];
+      double e2 = dot(e, e);
+      if (!strict_[i]) e2 /= kMiddleSlack * kMiddleSlack;
+      worst = std::max(worst, e2);
+      sum += e2;
+    }
+    mean = last - first > 1 ? sum / (last - first - 1) : 0;
+    return worst;
+  }
+
   // The direction back along the run at d_[split], from the samples about kTangentReach away.
-  Vec2 split_tangent(int first, int last, int split) const {
+  Vec2 chord_tangent(int first, int last, int split) const {
     int lo = split - 1, hi = split + 1;
     while (lo > first && norm(d_[split] - d_[lo]) < kTangentReach) --lo;
     while (hi < last && norm(d_[hi] - d_[split]) < kTangentReach) ++hi;
     return unit(d_[lo] - d_[hi]);
+  }
+
+  // The direction back along the run at d_[k]: the derivative there of the least-squares
+  // parabola (in chord length) through the strict samples within kJoinReach either side, or
+  // chord_tangent's when too few.
+  Vec2 join_tangent(int k) const {
+    const int last = static_cast<int>(d_.size()) - 1;
+    double s02 = 0, s03 = 0, s04 = 0;
+    Vec2 r1{}, r2{};
+    int count = 0;
+    for (int dir : {-1, 1}) {
+      double s = 0;
+      for (int i = k + dir; i >= 0 && i <= last; i += dir) {
+        s += norm(d_[i] - d_[i - dir]);
+        if (s > kJoinReach) break;
+        if (!strict_[i]) continue;
+        const double t = dir * s, t2 = t * t;
+        const Vec2 y = d_[i] - d_[k];
+        s02 += t2, s03 += t2 * t, s04 += t2 * t2;
+        r1 = r1 + t * y, r2 = r2 + t2 * y;
+        ++count;
+      }
+    }
+    // The parabola through d_[k] itself: y(t) = b t + c t^2, least squares for b and c.
+    const double det = s02 * s04 - s03 * s03;
+    if (count < 3 || !(std::abs(det) > 1e-9 * std::max(1.0, s02 * s04))) return chord_tangent(0, last, k);
+    const Vec2 b = (1 / det) * (s04 * r1 - s03 * r2);
+    return norm(b) > 0 ? -1 * unit(b) : chord_tangent(0, last, k);
   }
 
   std::vector<double> chord_parameters(int first, int last) const {
@@ -166,27 +261,6 @@ class Fitter {
     const double eps = 1e-6 * chord;
     if (!(al > eps) || !(ar > eps) || !(al <= chord) || !(ar <= chord)) al = ar = chord / 3;
     return {p0, p0 + al * t1, p3 + ar * t2, p3};
-  }
-
-  // The largest squared distance from a sample to the curve at its parameter (a loose one's
-  // counted kMiddleSlack times less), and the strict interior sample nearest it, to split at.
-  double max_error(int first, int last, const Cubic& c, const std::vector<double>& u, int& split) const {
-    double worst = 0;
-    int at = (first + last) / 2;
-    for (int i = first + 1; i < last; ++i) {
-      const Vec2 e = c.at(u[i - first]) - d_[i];
-      double e2 = dot(e, e);
-      if (!strict_[i]) e2 /= kMiddleSlack * kMiddleSlack;
-      if (e2 > worst) worst = e2, at = i;
-    }
-    split = -1;
-    for (int k = 0; split < 0; ++k) {
-      if (at - k > first && strict_[at - k]) split = at - k;
-      else if (at + k < last && strict_[at + k]) split = at + k;
-      if (at - k <= first && at + k >= last) break;
-    }
-    if (split < 0) split = (first + last) / 2;  // (fit() checked there is one)
-    return worst;
   }
 
   // One Newton step per sample towards its nearest point on the curve.
@@ -351,7 +425,7 @@ void fit_run(const std::vector<Vec2>& v, size_t first, size_t last, Vec2 t1, Vec
     d.push_back(v[last]);
     strict.push_back(1);
   }
-  Fitter(d, strict, tol, out).fit(0, static_cast<int>(d.size()) - 1, t1, t2, 0);
+  Fitter(d, strict, tol, out).fit_farthest(t1, t2);
 }
 
 // `ink` (may be null): the polyline's ink samples by arc length from its first vertex.
@@ -422,7 +496,7 @@ CurvePath fit_polyline(std::vector<Vec2> v, bool closed, const CurveOptions& o, 
         d.push_back(run.ink[0]);
         const std::vector<char> strict(d.size(), 1);
         const Vec2 t0 = unit(run.ink[1] - run.ink.back());
-        Fitter(d, strict, o.tolerance, path.pieces).fit(0, static_cast<int>(d.size()) - 1, t0, -1 * t0, 0);
+        Fitter(d, strict, o.tolerance, path.pieces).fit_farthest(t0, -1 * t0);
       } else {
         fit_run(v, 0, m - 1, t, -1 * t, run.ink, o.tolerance, path.pieces);
       }
