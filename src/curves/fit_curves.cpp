@@ -63,7 +63,7 @@ constexpr size_t kNoiseSamples = 4;
 constexpr double kNoiseMargin = 2, kNoiseTolerance = 3;
 // Crossings are looked for on chords this close to the curves, this many times at most.
 constexpr double kCrossingChord = 0.1;
-constexpr int kCrossingRounds = 4;
+constexpr int kCrossingRounds = 5;
 
 struct Cubic {
   Vec2 p0, p1, p2, p3;
@@ -601,18 +601,21 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
   // not their noise.
   CurveOptions o = options;
   if (!ink.empty()) o.tolerance = std::max(o.tolerance, kNoiseTolerance * ink_scatter(r, polylines, along));
-  for (size_t k = 0; k < polylines.size(); ++k) {
+  auto fit = [&](size_t k, bool on_ink) {
     const Polyline& p = polylines[k];
     std::vector<Vec2> v;
     v.reserve(p.vertices.size());
     for (int i : p.vertices) v.push_back(r.vertices[static_cast<size_t>(i)]);
     const double width = polyline_width(r, p);
-    CurvePath path = fit_polyline(std::move(v), p.closed, o, ink.empty() ? nullptr : &along[k], width);
+    CurvePath path = fit_polyline(std::move(v), p.closed, o, ink.empty() || !on_ink ? nullptr : &along[k], width);
     path.width = width;
-    r.curves.push_back(std::move(path));
-  }
-  // Curves that cross (one another, or themselves) go back to their polylines, which do not;
-  // until none crosses (a polyline given back may cross a third path's curve).
+    return path;
+  };
+  for (size_t k = 0; k < polylines.size(); ++k) r.curves.push_back(fit(k, true));
+  // Curves that cross (one another, or themselves) are fitted again to their polylines instead of
+  // the ink, and then go back to their polylines, which do not cross; until none crosses (a
+  // polyline given back may cross a third path's curve).
+  std::vector<int> refits(polylines.size(), 0);  // fits again on the polyline
   for (int round = 0; round < kCrossingRounds; ++round) {
     const std::vector<char> crossing = detail::crossing_paths(r.curves, kCrossingChord);
     bool any = false;
@@ -624,6 +627,10 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
                                 c.pieces.size() == p.edges.size();
       if (was_polyline) continue;
       any = true;
+      if (!ink.empty() && refits[k]++ == 0) {
+        c = fit(k, false);
+        continue;
+      }
       CurvePath straight = polyline_path(r, p);
       c.start = straight.start;
       c.pieces = std::move(straight.pieces);
