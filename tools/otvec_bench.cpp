@@ -215,20 +215,23 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
 // What a run of the page gives.
 struct PageRun {
   bool ok = false;
-  double seconds = 0;
+  double seconds = 0, curve_seconds = 0;  // the whole run, and its curve stage
   size_t kept = 0, points = 0, edges = 0;
 };
 
 // `otvec page.png -o page.svg`: the library's pipeline with its defaults, from the PNG file to
-// the SVG file.
-PageRun run_page(const std::string& png, const std::string& svg) {
+// the SVG file (with `curves`: `--curves on`).
+PageRun run_page(const std::string& png, const std::string& svg, bool curves) {
   PageRun out;
   const auto t0 = Clock::now();
-  const otvec::VectorizeResult v = otvec::vectorize_file(png, {});
+  otvec::VectorizeOptions o;
+  o.curves = curves;
+  const otvec::VectorizeResult v = otvec::vectorize_file(png, o);
   otvec::ExportOptions xo;
   xo.auto_width = true;  // the command line's --stroke-width auto
   otvec::write_result(svg, otvec::Format::Svg, {v.reconstruction.result, v.input, png}, xo);
   out.seconds = seconds_since(t0);
+  out.curve_seconds = v.seconds_curves;
   out.kept = v.ink_pixels;
   out.points = v.input.points.size();
   out.edges = v.reconstruction.result.edges.size();
@@ -238,13 +241,13 @@ PageRun run_page(const std::string& png, const std::string& svg) {
 
 // run_page in a child process: its memory is new to it, as for the command line (in one process
 // a second run reuses the first one's and takes about a tenth less).
-PageRun run_page_child(const std::string& png, const std::string& svg) {
+PageRun run_page_child(const std::string& png, const std::string& svg, bool curves = false) {
   int fd[2];
   if (pipe(fd) != 0) return {};
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    const PageRun r = run_page(png, svg);
+    const PageRun r = run_page(png, svg, curves);
     if (write(fd[1], &r, sizeof r) != sizeof r) _exit(1);
     _exit(0);
   }
@@ -416,6 +419,11 @@ int main(int argc, char** argv) {
                 "%.2f-%.2f; Delaunay of its points %.2f s, ratio %.1f); %zu edges\n", last.kept, last.points, total,
                 times.size(), *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
                 dt, total / dt, last.edges);
+    // The curve stage's share of a run with --curves on.
+    const PageRun curved = run_page_child(png, svg, true);
+    if (curved.ok)
+      std::printf("with --curves on: %.2f s, of which the curve stage %.3f s (%.1f%%)\n", curved.seconds,
+                  curved.curve_seconds, 100 * curved.curve_seconds / curved.seconds);
     std::filesystem::remove(png);
     std::filesystem::remove(svg);
   }
