@@ -14,6 +14,7 @@ function(otvec_test name)
 endfunction()
 
 otvec_test(point_set_test)
+otvec_test(point_set_defaults_test)
 otvec_test(transport_cost_test)
 target_include_directories(transport_cost_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's nearest-segment search
 otvec_test(reconstruct_test)

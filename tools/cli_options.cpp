@@ -143,7 +143,8 @@ void add_options(CLI::App& app, Settings& s) {
   auto* eng = "Engine";
   app.add_option("-n,--vertices", s.vertices, "target vertex count (default: stop by --tolerance)")->group(eng);
   app.add_option("--tolerance", s.tolerance, "max RMS normal transport distance per edge, input units (images: pixels); "
-                                             "default 1 px for images (0.6 px on speckled pages), 0.4% of the diagonal for point sets")->group(eng);
+                                             "default 1 px for images (0.6 px on speckled pages); point sets: a fifth of the median distance "
+                                             "to the 8th nearest point, or 6x the scatter across a densely sampled noisy line")->group(eng);
   app.add_option("--tangential-tolerance", s.tangential_tolerance, "max RMS tangential transport distance per edge "
                                                                    "(default: 3x --tolerance when stopping by tolerance)")->group(eng);
   app.add_option("--levels", s.levels, "also write these vertex counts, e.g. 2000,500,100 (level in the file name)")

@@ -40,7 +40,9 @@ struct VectorizeOptions {
   RasterOptions raster = default_raster_options();  //!< images: the front end (its width flags follow `width`)
   InkWidth width = InkWidth::Contract;              //!< images: how the ink's width is modelled
   //! Max RMS normal transport distance per edge, input units; < 0: automatic, that is (with no
-  //! vertex target) 1 px for images, 0.6 px on speckled pages, 0.4% of the diagonal for point sets.
+  //! vertex target) 1 px for images, 0.6 px on speckled pages; for point sets a fifth of the
+  //! median distance to the 8th nearest point, or 6 times the scatter across a densely sampled
+  //! noisy line (pipeline/point_spacing.h).
   double tolerance = -1;
   double tangential_tolerance = -1;   //!< < 0: 3 x the tolerance (with no vertex target)
   //! Drop groups of edges none of which reaches this relevance; < 0: automatic, that is 200 on

@@ -2,6 +2,7 @@
 #include "otvec/vectorize.h"
 
 #include "pipeline/ink_colours.h"
+#include "pipeline/point_spacing.h"
 
 #include "otvec/errors.h"
 #include "otvec/memory_limit.h"
@@ -32,8 +33,13 @@ constexpr double kImageComponentRelevance = 50, kSpeckledComponentRelevance = 20
 // ... the stronger component rule only where specks are this share of the ink (salt and pepper):
 // below it, small text and dotted lines are more of the small groups than noise is.
 constexpr double kHeavySpeckFraction = 0.25;
-// Point sets stop by a tolerance of this share of their diagonal.
-constexpr double kPointSetTolerance = 0.004;
+// Point sets stop by a tolerance of this many times their spacing (the median distance from a
+// point to its 8th nearest), or where they have none (most points on others) this share of their
+// diagonal; but where their lines' scatter is over a sixth of the spacing (points dense across a
+// noisy line, which that tolerance would leave a band of triangles), kNoiseTolerance times the
+// scatter.
+constexpr double kSpacingTolerance = 0.2, kPointSetTolerance = 0.004;
+constexpr double kNoiseTolerance = 6;
 // Without a tolerance given, the tangential one is this many times the normal one.
 constexpr double kTangentialPerNormal = 3;
 // Curves keep within this distance of the polylines: on images in pixels, on point sets as a
@@ -65,9 +71,14 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   for (const auto& p : points) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   const double diag = std::hypot(x1 - x0, y1 - y0);
   const bool by_tolerance = eo.target_vertices == 0;
+  // A point set's own scale: the tolerance of a set given none (and of its curves).
+  auto point_set_tolerance = [&] {
+    const detail::PointScale scale = detail::point_scale(points);
+    if (!(scale.spacing > 0)) return std::max(1e-300, kPointSetTolerance * diag);
+    return scale.spacing < kNoiseTolerance * scale.noise ? kNoiseTolerance * scale.noise : kSpacingTolerance * scale.spacing;
+  };
   if (opt.tolerance >= 0) eo.tolerance = opt.tolerance;
-  else if (by_tolerance)
-    eo.tolerance = out.image ? (speckled ? kSpeckledTolerance : kImageTolerance) : std::max(1e-300, kPointSetTolerance * diag);
+  else if (by_tolerance) eo.tolerance = out.image ? (speckled ? kSpeckledTolerance : kImageTolerance) : point_set_tolerance();
   if (opt.tangential_tolerance >= 0) eo.tangential_tolerance = opt.tangential_tolerance;
   else if (by_tolerance) eo.tangential_tolerance = kTangentialPerNormal * eo.tolerance;
   if (opt.width == InkWidth::Band) eo.width_model = WidthModel::Prior;
@@ -109,7 +120,7 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   if (opt.curves) {
     CurveOptions co;
     co.corner_angle = opt.corner_angle;
-    const double engine_tolerance = eo.tolerance > 0 ? eo.tolerance : kPointSetTolerance * diag;
+    const double engine_tolerance = eo.tolerance > 0 ? eo.tolerance : point_set_tolerance();
     co.tolerance = opt.curve_tolerance >= 0 ? opt.curve_tolerance
                    : out.image                ? kImageCurveTolerance
                                               : kCurvePerTolerance * engine_tolerance;
