@@ -53,7 +53,7 @@ constexpr double kJoinReach = 12;
 constexpr double kEndMarginPerWidth = 1.5, kMinEndMargin = 1;
 // Corners are turns measured between points this far (or a stroke width, if more) before and
 // after a vertex, input units.
-constexpr double kCornerWindow = 3;
+constexpr double kCornerWindow = 5;
 // A run is straight when its ink lies on a line within the tolerance and its ends within this
 // many tolerances of it; a corner moves to where two such lines meet within a stroke width.
 constexpr double kEndSlack = 3;
