@@ -54,3 +54,17 @@ TEST(Tidy, EngineResultsStayEmbeddingsWithTheirMass) {
   EXPECT_EQ(runs, 20u);
   EXPECT_GT(forks, 0u);  // the fork step did move junctions of the engine's output
 }
+
+// Edges without a width (a point set's, tidied with --tidy on) are gridded by their length: cells
+// of the stroke width's scale would put each edge in billions of them.
+TEST(Tidy, EdgesWithoutAWidthFinish) {
+  Builder b;
+  for (int i = 0; i < 200; ++i) b.vertex(10.0 * std::cos(i * 0.0314), 10.0 * std::sin(i * 0.0314) + 0.5 * i);
+  for (int i = 0; i + 1 < 200; ++i) b.edge(i, i + 1, 0);
+  const double mass = mass_of(b.r);
+  TidyOptions to;
+  to.min_width = 0;
+  tidy(b.r, to);
+  EXPECT_FALSE(has_crossing_edges(b.r));
+  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
+}

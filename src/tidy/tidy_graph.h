@@ -78,7 +78,12 @@ public:
     for (const Vec2& v : r.vertices) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y);
     x0_ = std::isfinite(x0) ? x0 : 0;
     y0_ = std::isfinite(y0) ? y0 : 0;
-    cell_ = std::max(4 * max_width_, 1e-9);
+    // Cells four stroke widths wide; where the edges have no width (a point set's), as long as
+    // an edge is on average (cells of 1e-9 would hold an edge in billions of them).
+    double length = 0;
+    for (const ResultEdge& e : r.edges) length += std::hypot(r.vertices[e.b].x - r.vertices[e.a].x, r.vertices[e.b].y - r.vertices[e.a].y);
+    const double mean_length = r.edges.empty() ? 0 : length / static_cast<double>(r.edges.size());
+    cell_ = std::max(max_width_ > 0 ? 4 * max_width_ : mean_length, 1e-9);
     for (size_t e = 0; e < r.edges.size(); ++e) register_edge(static_cast<int>(e));
   }
 
