@@ -44,7 +44,8 @@ constexpr int kFarthestMisses = 3;
 // Then each meeting of two pieces moves by up to this many samples, this many times round.
 constexpr size_t kBalanceShift = 3;
 constexpr int kBalanceRounds = 2;
-// The tangent where a run is split: from the samples this far on either side, input units.
+// Where too few samples lie near for a parabola, the tangent where pieces meet is the chord
+// between the samples this far on either side, input units.
 constexpr double kTangentReach = 2;
 // Where two pieces meet, their tangent is the ink's direction over this arc length either side.
 constexpr double kJoinReach = 12;
@@ -615,7 +616,7 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
   // Curves that cross (one another, or themselves) are fitted again to their polylines instead of
   // the ink, and then go back to their polylines, which do not cross; until none crosses (a
   // polyline given back may cross a third path's curve).
-  std::vector<int> refits(polylines.size(), 0);  // fits again on the polyline
+  std::vector<char> on_polyline(polylines.size(), 0);  // fitted again to its polyline
   for (int round = 0; round < kCrossingRounds; ++round) {
     const std::vector<char> crossing = detail::crossing_paths(r.curves, kCrossingChord);
     bool any = false;
@@ -627,7 +628,8 @@ void fit_curves(Reconstruction& r, const CurveOptions& options, std::span<const 
                                 c.pieces.size() == p.edges.size();
       if (was_polyline) continue;
       any = true;
-      if (!ink.empty() && refits[k]++ == 0) {
+      if (!ink.empty() && !on_polyline[k]) {
+        on_polyline[k] = 1;
         c = fit(k, false);
         continue;
       }
