@@ -98,7 +98,7 @@ add_library(otvec
   src/pipeline/vectorize.cpp
   src/pipeline/version.cpp
   src/pipeline/ink_colours.cpp
-  src/pipeline/point_spacing.cpp
+  src/pipeline/point_scale.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 set_source_files_properties(src/pipeline/version.cpp PROPERTIES COMPILE_DEFINITIONS OTVEC_VERSION="${PROJECT_VERSION}")

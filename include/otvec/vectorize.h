@@ -42,7 +42,7 @@ struct VectorizeOptions {
   //! Max RMS normal transport distance per edge, input units; < 0: automatic, that is (with no
   //! vertex target) 1 px for images, 0.6 px on speckled pages; for point sets a fifth of the
   //! median distance to the 8th nearest point, or 6 times the scatter across a densely sampled
-  //! noisy line (pipeline/point_spacing.h).
+  //! noisy line (pipeline/point_scale.h).
   double tolerance = -1;
   double tangential_tolerance = -1;   //!< < 0: 3 x the tolerance (with no vertex target)
   //! Drop groups of edges none of which reaches this relevance; < 0: automatic, that is 200 on

@@ -2,7 +2,7 @@
 #include "otvec/vectorize.h"
 
 #include "pipeline/ink_colours.h"
-#include "pipeline/point_spacing.h"
+#include "pipeline/point_scale.h"
 
 #include "otvec/errors.h"
 #include "otvec/memory_limit.h"

@@ -1,7 +1,7 @@
-// The scales of a point set (see point_spacing.h): nearest neighbours among the chosen points,
+// The scales of a point set (see point_scale.h): nearest neighbours among the chosen points,
 // found on a uniform grid, the search box doubling until it holds enough of them within its inner
 // circle; the spread of a neighbourhood from its covariance's eigenvalues.
-#include "pipeline/point_spacing.h"
+#include "pipeline/point_scale.h"
 
 #include "geometry/point_grid.h"
 
