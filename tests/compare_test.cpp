@@ -270,3 +270,21 @@ TEST(CompareSvg, ArcsOutOfRangeAreRefused) {
   } catch (const otvec::InvalidInput&) {
   }
 }
+
+// A coordinate in a double's range whose square is not (a fuzzer's find: a translate by 5e239
+// made the transport cost NaN) is refused like one out of the range; one far off the page but
+// not absurdly so is read and has a finite cost.
+TEST(CompareSvg, CoordinatesTooFarOffThePageAreRefused) {
+  const std::string far =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 64 24\">"
+      "<g transform=\"translate(1,5e239) scale(2)\"><path d=\"M 1 1 L 10 55e232 55\"/></g></svg>";
+  EXPECT_THROW(otvec::parse_svg_drawing(far, "far.svg", 64, 48), otvec::InvalidInput);
+  const std::string off =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"64\" height=\"48\">"
+      "<path d=\"M 1 1 L 1e9 5\"/></svg>";
+  const otvec::SvgDrawing d = otvec::parse_svg_drawing(off, "off.svg", 64, 48);
+  ASSERT_EQ(d.polylines.size(), 1u);
+  std::vector<std::vector<otvec::Vec2>> lines{d.polylines[0].points};
+  const std::vector<otvec::WeightedPoint> pts{{1.5, 2.5, 1}, {30, 20, 2}, {60, 40, 0.5}};
+  EXPECT_TRUE(std::isfinite(otvec::drawing_transport_cost(pts, lines, {}).cost));
+}

@@ -496,12 +496,14 @@ SvgDrawing parse_svg_drawing(const std::string& text, const std::string& path, d
   bool filled = true;  // SVG's initial fill is black
   if (auto fill = property(root, "fill")) filled = *fill != "none" && *fill != "transparent";
   walk(root, fit * parse_transform(root->Attribute("transform")), filled, out);
-  // A number out of a double's range (L 1e400) or a transform that overflows: refused here,
-  // not met later as a page of infinite size.
-  auto finite = [](Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); };
-  bool ok = std::all_of(out.dots.begin(), out.dots.end(), finite);
-  for (const SvgPolyline& l : out.polylines) ok = ok && std::all_of(l.points.begin(), l.points.end(), finite);
-  if (!ok) throw InvalidInput("'" + path + "': a coordinate is out of range (infinite, or over 1.8e308 after its transforms)");
+  // A number out of a double's range (L 1e400), a transform that overflows, or a coordinate so
+  // far off the page that its square overflows in the transport cost (L 1e200): refused here,
+  // not met later as a page of infinite size or a cost that is not a number.
+  constexpr double kMaxCoordinate = 1e12;  // pixels; NaN fails the comparison too
+  auto in_range = [](Vec2 p) { return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate; };
+  bool ok = std::all_of(out.dots.begin(), out.dots.end(), in_range);
+  for (const SvgPolyline& l : out.polylines) ok = ok && std::all_of(l.points.begin(), l.points.end(), in_range);
+  if (!ok) throw InvalidInput("'" + path + "': a coordinate is out of range (over 1e12 pixels after its transforms)");
   return out;
 }
 
