@@ -269,5 +269,42 @@ TEST(Curves, ExportersDrawTheCurvesWhereAsked) {
   EXPECT_NE(result_bytes(Format::Json, in, off).find("\"curves\""), std::string::npos);  // the data says what was fitted
 }
 
+// A stroke whose ink wavers by 1 px either side of its course every 60 px, its polyline 13
+// vertices on that course (an arc): the polyline is 0.76 px RMS from the ink, over the 0.5 px
+// tolerance, and the curve is not held closer than that, so it does not follow the waves one by
+// one: at most two pieces (it took 6 with the tolerance alone), and no farther from the ink on
+// average than the polyline.
+TEST(Curves, AWaveringStrokeIsNoMorePiecesThanItsPolyline) {
+  const double radius = 300, span = 1.2;  // radians
+  const int edges = 12;
+  Reconstruction r;
+  for (int i = 0; i <= edges; ++i) r.vertices.push_back({radius * std::sin(span * (i - edges / 2) / edges), radius * std::cos(span * (i - edges / 2) / edges)});
+  for (int i = 0; i < edges; ++i) r.edges.push_back({i, i + 1, 50, 0, 0, 0, 3});
+  std::vector<WeightedPoint> ink;
+  for (double t = -span / 2; t <= span / 2; t += 0.0005) {
+    const double rr = radius + 1.0 * std::sin(2 * kPi * radius * t / 60);
+    ink.push_back({rr * std::sin(t), rr * std::cos(t), 1});
+  }
+  auto rms_from = [&](const std::vector<Vec2>& line) {
+    double sq = 0;
+    for (const WeightedPoint& q : ink) {
+      double best = 1e18;
+      for (size_t i = 1; i < line.size(); ++i) {
+        const double ux = line[i].x - line[i - 1].x, uy = line[i].y - line[i - 1].y;
+        const double t = std::clamp(((q.x - line[i - 1].x) * ux + (q.y - line[i - 1].y) * uy) / (ux * ux + uy * uy), 0.0, 1.0);
+        best = std::min(best, std::hypot(q.x - line[i - 1].x - t * ux, q.y - line[i - 1].y - t * uy));
+      }
+      sq += best * best;
+    }
+    return std::sqrt(sq / static_cast<double>(ink.size()));
+  };
+  const double polyline = rms_from(r.vertices);
+  EXPECT_GT(polyline, 0.5);
+  fit_curves(r, CurveOptions{}, ink);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_LE(r.curves[0].pieces.size(), 2u);
+  EXPECT_LE(rms_from(flatten_curve(r.curves[0], 0.01)), polyline);
+}
+
 } // namespace
 } // namespace otvec

@@ -40,7 +40,7 @@ constexpr double kIterationFactor = 4;
 // tolerances each.
 constexpr double kPeakPerTolerance = 1.25;
 // A piece stops reaching farther after this many ends in a row that no cubic fits.
-constexpr int kFarthestMisses = 3;
+constexpr int kFarthestMisses = 8;
 // Then each meeting of two pieces moves by up to this many samples, this many times round.
 constexpr size_t kBalanceShift = 3;
 constexpr int kBalanceRounds = 2;
@@ -84,8 +84,14 @@ struct Cubic {
 // polyline's edges, which cut inside a bend) only held to kMiddleSlack tolerances.
 class Fitter {
  public:
-  Fitter(const std::vector<Vec2>& d, const std::vector<char>& strict, double tolerance, std::vector<CurvePiece>& out)
-      : d_(d), strict_(strict), tol2_(tolerance * tolerance), out_(out) {}
+  // `polyline2`: each sample's squared distance from the polyline the run replaces (empty: 0); a
+  // piece is not held closer to the ink on average than the polyline is over the same samples
+  // (a wavering stroke that the polyline follows straight is not followed wave by wave).
+  Fitter(const std::vector<Vec2>& d, const std::vector<char>& strict, double tolerance, std::vector<CurvePiece>& out,
+         const std::vector<double>& polyline2 = {})
+      : d_(d), strict_(strict), tol2_(tolerance * tolerance), out_(out), poly_sum_(d.size() + 1, 0.0) {
+    for (size_t i = 0; i < d.size(); ++i) poly_sum_[i + 1] = poly_sum_[i] + (i < polyline2.size() ? polyline2[i] : 0);
+  }
 
   // Fits the whole run with the unit tangents t1 (leaving d_.front()) and t2 (at d_.back(),
   // pointing back into the run) in as few pieces as the tolerance allows, each reaching as far
@@ -161,14 +167,17 @@ class Fitter {
   bool fits(int first, int last, Vec2 t1, Vec2 t2, Cubic& c, double& mean) const {
     std::vector<double> u = chord_parameters(first, last);
     c = generate(first, last, u, t1, t2);
+    // The polyline's own mean over these samples, where that is the looser bound.
+    const double tol2 = last - first > 1 ? std::max(tol2_, (poly_sum_[last] - poly_sum_[first + 1]) / (last - first - 1)) : tol2_;
+    const double peak2 = kPeakPerTolerance * kPeakPerTolerance * tol2;
     double err = errors(first, last, c, u, mean);
-    if (err <= kPeakPerTolerance * kPeakPerTolerance * tol2_ && mean <= tol2_) return true;
-    if (err > kIterationFactor * kIterationFactor * tol2_) return false;
+    if (err <= peak2 && mean <= tol2) return true;
+    if (err > kIterationFactor * kIterationFactor * tol2) return false;
     for (int round = 0; round < kNewtonRounds; ++round) {
       reparameterize(first, last, c, u);
       c = generate(first, last, u, t1, t2);
       err = errors(first, last, c, u, mean);
-      if (err <= kPeakPerTolerance * kPeakPerTolerance * tol2_ && mean <= tol2_) return true;
+      if (err <= peak2 && mean <= tol2) return true;
     }
     return false;
   }
@@ -280,6 +289,7 @@ class Fitter {
   const std::vector<char>& strict_;
   double tol2_;
   std::vector<CurvePiece>& out_;
+  std::vector<double> poly_sum_;  // prefix sums of the samples' squared distances from the polyline
 };
 
 // Turn in degrees at b, going a -> b -> c.
@@ -400,6 +410,28 @@ std::optional<Vec2> meet(const Line& a, const Line& b) {
   return a.c + t * a.dir;
 }
 
+// Each sample's squared distance from the polyline v[first..last], the samples in order along
+// it: the nearest of the edges from a few before the last sample's nearest to a few after.
+std::vector<double> offsets2(const std::vector<Vec2>& d, const std::vector<Vec2>& v, size_t first, size_t last) {
+  constexpr size_t kBack = 2, kAhead = 8;
+  auto off2 = [&](Vec2 p, size_t i) {
+    const Vec2 ap = p - v[i], ab = v[i + 1] - v[i];
+    const double len2 = dot(ab, ab);
+    const Vec2 e = ap - (len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0) * ab;
+    return dot(e, e);
+  };
+  std::vector<double> out(d.size(), std::numeric_limits<double>::infinity());
+  size_t at = first;
+  for (size_t k = 0; k < d.size(); ++k) {
+    const size_t lo = at >= first + kBack ? at - kBack : first, hi = std::min(last - 1, at + kAhead);
+    for (size_t i = lo; i <= hi; ++i) {
+      const double e2 = off2(d[k], i);
+      if (e2 < out[k]) out[k] = e2, at = i;
+    }
+  }
+  return out;
+}
+
 // One run v[first..last] (vertices of the polyline, no corner inside) as pieces; t1 and t2 are
 // the tangents at its ends (t2 pointing back), or zero for "one-sided, from the run itself".
 // `ink`: the ink's samples along the run, inside its ends (may be empty: the polyline is fitted).
@@ -426,7 +458,7 @@ void fit_run(const std::vector<Vec2>& v, size_t first, size_t last, Vec2 t1, Vec
     d.push_back(v[last]);
     strict.push_back(1);
   }
-  Fitter(d, strict, tol, out).fit_farthest(t1, t2);
+  Fitter(d, strict, tol, out, ink.size() >= 2 ? offsets2(d, v, first, last) : std::vector<double>{}).fit_farthest(t1, t2);
 }
 
 // `ink` (may be null): the polyline's ink samples by arc length from its first vertex.
@@ -497,7 +529,7 @@ CurvePath fit_polyline(std::vector<Vec2> v, bool closed, const CurveOptions& o, 
         d.push_back(run.ink[0]);
         const std::vector<char> strict(d.size(), 1);
         const Vec2 t0 = unit(run.ink[1] - run.ink.back());
-        Fitter(d, strict, o.tolerance, path.pieces).fit_farthest(t0, -1 * t0);
+        Fitter(d, strict, o.tolerance, path.pieces, offsets2(d, v, 0, m - 1)).fit_farthest(t0, -1 * t0);
       } else {
         fit_run(v, 0, m - 1, t, -1 * t, run.ink, o.tolerance, path.pieces);
       }
