@@ -172,7 +172,7 @@ void add_options(CLI::App& app, Settings& s) {
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
   app.add_option("--corner-angle", s.corner_angle, "curves: a vertex turning by more degrees is a corner")
       ->capture_default_str()->group(eng);
-  app.add_option("--curve-tolerance", s.curve_tolerance, "curves: RMS distance of each piece from the ink (averaged along the stroke; no point over 1.25x), input units "
+  app.add_option("--curve-tolerance", s.curve_tolerance, "curves: RMS distance of each piece from the ink (averaged along the stroke; no point over 1.25x), or the polyline's own where more, input units "
                                                          "(default 0.5 px for images, half the --tolerance for point sets)")->group(eng);
   app.add_option("--max-width", s.max_width, "give edges a band measure of the optimal width up to W (point sets)")->group(eng);
 

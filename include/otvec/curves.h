@@ -16,8 +16,9 @@ namespace otvec {
 struct CurveOptions {
   //! A polyline vertex turning by more than this many degrees is a corner (the fit is cut there).
   double corner_angle = 30;
-  //! RMS distance of each piece from the ink (averaged along the stroke), or without ink from the
-  //! polyline, input units; no sample farther than 1.25 times it.
+  //! RMS distance of each piece from the ink (averaged along the stroke; or the polyline's own
+  //! RMS distance from the same ink, where that is more), or without ink from the polyline,
+  //! input units; no sample farther than 1.25 times it.
   double tolerance = 0.5;
 };
 
