@@ -420,6 +420,7 @@ std::vector<double> offsets2(const std::vector<Vec2>& d, const std::vector<Vec2>
     const Vec2 e = ap - (len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0) * ab;
     return dot(e, e);
   };
+  if (last <= first) return std::vector<double>(d.size(), 0.0);  // (no edge)
   std::vector<double> out(d.size(), std::numeric_limits<double>::infinity());
   size_t at = first;
   for (size_t k = 0; k < d.size(); ++k) {
