@@ -366,16 +366,17 @@ std::vector<char> corners(const std::vector<Vec2>& v, bool closed, double angle,
   return out;
 }
 
+// The offset of p from its nearest point on the segment a b.
+Vec2 off_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ap = p - a, ab = b - a;
+  const double len2 = dot(ab, ab);
+  return ap - (len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0) * ab;
+}
+
 // The largest distance of v[first..last]'s vertices from the chord v[first] v[last].
 double off_chord(const std::vector<Vec2>& v, size_t first, size_t last) {
-  const Vec2 a = v[first], ab = v[last] - v[first];
-  const double len2 = dot(ab, ab);
   double worst = 0;
-  for (size_t i = first + 1; i < last; ++i) {
-    const Vec2 ap = v[i] - a;
-    const double t = len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0;
-    worst = std::max(worst, norm(ap - t * ab));
-  }
+  for (size_t i = first + 1; i < last; ++i) worst = std::max(worst, norm(off_segment(v[i], v[first], v[last])));
   return worst;
 }
 
@@ -414,19 +415,14 @@ std::optional<Vec2> meet(const Line& a, const Line& b) {
 // it: the nearest of the edges from a few before the last sample's nearest to a few after.
 std::vector<double> offsets2(const std::vector<Vec2>& d, const std::vector<Vec2>& v, size_t first, size_t last) {
   constexpr size_t kBack = 2, kAhead = 8;
-  auto off2 = [&](Vec2 p, size_t i) {
-    const Vec2 ap = p - v[i], ab = v[i + 1] - v[i];
-    const double len2 = dot(ab, ab);
-    const Vec2 e = ap - (len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0) * ab;
-    return dot(e, e);
-  };
   if (last <= first) return std::vector<double>(d.size(), 0.0);  // (no edge)
   std::vector<double> out(d.size(), std::numeric_limits<double>::infinity());
   size_t at = first;
   for (size_t k = 0; k < d.size(); ++k) {
     const size_t lo = at >= first + kBack ? at - kBack : first, hi = std::min(last - 1, at + kAhead);
     for (size_t i = lo; i <= hi; ++i) {
-      const double e2 = off2(d[k], i);
+      const Vec2 e = off_segment(d[k], v[i], v[i + 1]);
+      const double e2 = dot(e, e);
       if (e2 < out[k]) out[k] = e2, at = i;
     }
   }
