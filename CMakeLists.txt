@@ -99,6 +99,9 @@ add_library(otvec
   src/pipeline/version.cpp
   src/pipeline/ink_colours.cpp
   src/pipeline/point_scale.cpp
+  src/outline/fill_regions.cpp
+  src/outline/boundary_loops.cpp
+  src/outline/outlines.cpp
 )
 add_library(otvec::otvec ALIAS otvec)
 set_source_files_properties(src/pipeline/version.cpp PROPERTIES COMPILE_DEFINITIONS OTVEC_VERSION="${PROJECT_VERSION}")

@@ -28,6 +28,8 @@ otvec_test(image_decode_test PNG::PNG JPEG::JPEG)
 target_include_directories(image_decode_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the front end's PNG and JPEG decoders
 otvec_test(width_test)
 otvec_test(curves_test)
+otvec_test(fills_test)
+target_include_directories(fills_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the boundary tracer
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 otvec_test(plot_paths_test)

@@ -48,6 +48,7 @@ void check_values(const CLI::App& app, const Settings& s) {
   at_least_0("--blur", s.blur);
   at_least_0("--flatten", s.flatten);
   at_least_0("--curve-tolerance", s.curve_tolerance);
+  at_least_0("--outline-tolerance", s.outline_tolerance);
   if (!(s.corner_angle >= 0 && s.corner_angle <= 180)) throw Failure{kUsage, "--corner-angle must be between 0 and 180 degrees"};
   if (given("--init-cell") && !(std::isfinite(s.init_cell) && (s.init_cell >= 0 || s.init_cell == -1)))
     throw Failure{kUsage, "--init-cell must be a finite number >= 0, or -1"};
@@ -166,6 +167,11 @@ void add_options(CLI::App& app, Settings& s) {
                                    "merge junctions closer than a stroke width, keep one of doubled strokes, prune shorter spurs: "
                                    "auto (images), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str()->group(eng);
+  app.add_option("--trace", s.trace, "images: auto traces the ink that is an area (much wider than the page's strokes: "
+                                     "a silhouette, a logo, solid black) as filled outlines and the rest as centerlines; "
+                                     "centerline: every stroke as its centerline; outline: every region's outline, as potrace")
+      ->check(CLI::IsMember({"auto", "centerline", "outline"}))->capture_default_str()->group(eng);
+  app.add_option("--outline-tolerance", s.outline_tolerance, "filled areas: RMS distance of their outlines from the ink's edge, input units (default a third of a pixel)")->group(eng);
   app.add_option("--curves", s.curves, "fit cubic Bezier curves to the ink, corners kept: auto draws them in SVG, PDF, "
                                        "PS, EPS and PNG and keeps polylines in the segment text and DXF; on: in every "
                                        "format (text and DXF flattened, or DXF SPLINEs with --dxf-splines); off: polylines")
@@ -360,6 +366,8 @@ otvec::VectorizeOptions vectorize_options(const Settings& s) {
   v.max_width = s.max_width > 0 ? s.max_width : 0;
   v.tidy = s.tidy == "on" ? otvec::TidyMode::On : s.tidy == "off" ? otvec::TidyMode::Off : otvec::TidyMode::Auto;
   v.max_points = s.max_points;
+  v.trace = s.trace == "centerline" ? otvec::TraceMode::Centerline : s.trace == "outline" ? otvec::TraceMode::Outline : otvec::TraceMode::Auto;
+  v.outline_tolerance = s.outline_tolerance;
   v.curves = s.curves != "off";
   v.corner_angle = s.corner_angle;
   v.curve_tolerance = s.curve_tolerance;

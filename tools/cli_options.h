@@ -36,6 +36,8 @@ struct Settings {
   std::string width_model = "auto";
   double max_width = -1;
   std::string tidy = "auto";
+  std::string trace = "auto";
+  double outline_tolerance = -1;
   std::string curves = "off";
   double corner_angle = otvec::CurveOptions{}.corner_angle;
   double curve_tolerance = -1;

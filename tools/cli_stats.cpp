@@ -32,6 +32,14 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
     j["curve_nodes"] = otvec::curve_nodes(r.curves);
     j["curve_pieces"] = pieces;
   }
+  if (v.fill_regions > 0) {
+    // The filled areas (only on pages that have them).
+    size_t nodes = 0;
+    for (const auto& ring : r.outlines) nodes += ring.size();
+    j["fills"] = {{"regions", v.fill_regions}, {"share_of_ink", v.fill_share}, {"outlines", r.outlines.size()},
+                  {"outline_nodes", nodes}, {"seconds", v.seconds_outlines}};
+    if (!r.outline_curves.empty()) j["fills"]["outline_curve_nodes"] = otvec::curve_nodes(r.outline_curves);
+  }
   // What the SVG draws: paths after joining (pen lifts), and the pen-up travel between them.
   const otvec::PlotPaths drawn = otvec::drawn_paths(otvec::Format::Svg, {r, v.input, input, ""}, export_options(s));
   j["paths"] = drawn.paths.size();

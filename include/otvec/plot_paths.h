@@ -28,6 +28,7 @@ struct PlotPaths {
   std::vector<int> width_class;      //!< for each path, its index in class_widths
   std::vector<double> class_widths;  //!< the stroke width of each class, input units, rounded to 0.001, ascending
   std::vector<uint32_t> colors;      //!< with PlotOptions::colors, each path's 0xRRGGBB; else empty
+  bool curves = false;               //!< the paths are the fitted curves (and the filled areas are drawn from theirs)
   double travel = 0;                 //!< pen-up travel: the sum of the jumps from each path's end to the next one's start
 };
 

@@ -69,6 +69,11 @@ struct Reconstruction {
   //! The curve stage's fit (curves.h): one path a polyline, in chain_polylines' order; empty when
   //! not fitted. Written by the exporters that draw curves.
   std::vector<CurvePath> curves;
+  //! Filled areas (outlines.h): closed outlines, each not repeating its first vertex, the area
+  //! inside where an odd number of them enclose (even-odd rule; holes are outlines too).
+  std::vector<std::vector<Vec2>> outlines;
+  //! The curve stage's fit of the outlines (closed paths, in any order); empty when not fitted.
+  std::vector<CurvePath> outline_curves;
 };
 
 } // namespace otvec

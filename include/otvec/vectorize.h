@@ -30,6 +30,13 @@ enum class TidyMode {
   Off,   //!< never
 };
 
+//! Which ink is traced as filled outlines (images in gray mode).
+enum class TraceMode {
+  Auto,        //!< the regions that are areas rather than strokes (much wider than the page's strokes)
+  Centerline,  //!< none: every stroke as its centerline
+  Outline,     //!< every region, as potrace does
+};
+
 //! The raster front end as the command line sets it: Otsu's threshold, the page flattened over
 //! 30 px, stroke widths measured and strokes contracted, points merged within a quarter pixel
 //! on images of over 200,000 ink pixels.
@@ -49,6 +56,9 @@ struct VectorizeOptions {
   //! speckled pages, 50 on other images, 0 (keep all) for point sets.
   double component_relevance = -1;
   double max_width = 0;               //!< > 0: edges carry a band measure of the optimal width up to this (point sets)
+  TraceMode trace = TraceMode::Auto;  //!< images: which regions are filled outlines (outline/fill_regions.h)
+  //! Max RMS distance of an outline's edges from the ink's boundary, input units; < 0: automatic (a third of a pixel)
+  double outline_tolerance = -1;
   TidyMode tidy = TidyMode::Auto;     //!< the structure clean-up
   TidyOptions tidy_options;           //!< its scales (min_width: 1 px for images, 0 for point sets)
   //! The engine: target, levels, queue, relocation, T0, relevance, seed, threads, progress; its
@@ -75,6 +85,8 @@ struct VectorizeResult {
   bool inverted = false;          //!< images: read as light ink on a dark page
   size_t ink_pixels = 0;          //!< images: pixels above the threshold
   double speck_fraction = 0;      //!< images: share of the ink in specks
+  size_t fill_regions = 0;        //!< images: ink regions traced as filled outlines (their points are not in `input`)
+  double fill_share = 0;          //!< images: their share of the ink's mass
   double ink_left_out = 0;        //!< share of the input's mass in no drawn line (isolated vertices, filtered edges)
   ColourImage colour;             //!< images with RasterOptions::keep_colour: their colours (the edges' in Reconstruction::edge_colors)
   std::vector<std::string> warnings; //!< what the user should know, each naming the input
@@ -86,6 +98,7 @@ struct VectorizeResult {
   double seconds_reconstruct = 0; //!< the engine
   double seconds_tidy = 0;        //!< the clean-up
   double seconds_curves = 0;      //!< the curve stage
+  double seconds_outlines = 0;    //!< finding and tracing the filled areas
 };
 
 //! True when the file name is that of a text point set (.xy .xym .txt .csv).

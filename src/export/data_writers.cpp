@@ -20,16 +20,22 @@ double finite_or_max(double v) { return std::isfinite(v) ? v : std::numeric_limi
 
 void write_segments(std::ostream& out, const Reconstruction& r, bool curves, double chord_error) {
   out << std::setprecision(10);
+  auto line = [&](Vec2 a, Vec2 b) { out << a.x << ' ' << a.y << ' ' << b.x << ' ' << b.y << '\n'; };
+  auto flattened = [&](const CurvePath& c) {
+    const std::vector<Vec2> p = flatten_curve(c, chord_error);
+    for (size_t i = 1; i < p.size(); ++i) line(p[i - 1], p[i]);
+  };
   if (curves) {
-    for (const CurvePath& c : r.curves) {
-      const std::vector<Vec2> p = flatten_curve(c, chord_error);
-      for (size_t i = 1; i < p.size(); ++i) out << p[i - 1].x << ' ' << p[i - 1].y << ' ' << p[i].x << ' ' << p[i].y << '\n';
-    }
-    return;
+    for (const CurvePath& c : r.curves) flattened(c);
+  } else {
+    for (const ResultEdge& e : r.edges) line(r.vertices[e.a], r.vertices[e.b]);
   }
-  for (const ResultEdge& e : r.edges) {
-    const Vec2 a = r.vertices[e.a], b = r.vertices[e.b];
-    out << a.x << ' ' << a.y << ' ' << b.x << ' ' << b.y << '\n';
+  // The filled areas' outlines, after the lines.
+  if (curves && !r.outline_curves.empty()) {
+    for (const CurvePath& c : r.outline_curves) flattened(c);
+  } else {
+    for (const auto& ring : r.outlines)
+      for (size_t i = 0; i < ring.size(); ++i) line(ring[i], ring[(i + 1) % ring.size()]);
   }
 }
 
@@ -58,10 +64,10 @@ void write_json(std::ostream& out, const ExportInput& in) {
   for (const Polyline& p : chain_polylines(r))
     polys.push_back({{"vertices", p.vertices}, {"closed", p.closed}, {"width", polyline_width(r, p)}});
   j["polylines"] = polys;
-  if (!r.curves.empty()) {
-    // Each path: its start, then pieces of [c1, c2, end] (a straight piece: "line", end).
+  // Each path: its start, then pieces of [c1, c2, end] (a straight piece: "line", end).
+  auto curves_json = [](const std::vector<CurvePath>& paths) {
     nlohmann::json curves = nlohmann::json::array();
-    for (const CurvePath& c : r.curves) {
+    for (const CurvePath& c : paths) {
       nlohmann::json pieces = nlohmann::json::array();
       for (const CurvePiece& p : c.pieces) {
         nlohmann::json q;
@@ -72,7 +78,19 @@ void write_json(std::ostream& out, const ExportInput& in) {
       }
       curves.push_back({{"start", {c.start.x, c.start.y}}, {"pieces", pieces}, {"closed", c.closed}, {"width", c.width}});
     }
-    j["curves"] = curves;
+    return curves;
+  };
+  if (!r.curves.empty()) j["curves"] = curves_json(r.curves);
+  if (!r.outlines.empty()) {
+    // The filled areas: closed outlines, filled by the even-odd rule (holes are outlines too).
+    nlohmann::json fills = nlohmann::json::array();
+    for (const auto& ring : r.outlines) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const Vec2& p : ring) pts.push_back({p.x, p.y});
+      fills.push_back({{"points", pts}});
+    }
+    j["fills"] = {{"fill_rule", "evenodd"}, {"outlines", fills}};
+    if (!r.outline_curves.empty()) j["fills"]["curves"] = curves_json(r.outline_curves);
   }
   j["cost"] = r.cost;
   j["normal_cost"] = r.normal_cost;

@@ -68,7 +68,8 @@ void draw_debug(Painter& p, const View& v, const ExportInput& in) {
   p.end_layer();
 }
 
-void draw_path(Painter& p, const View& v, const CurvePath& c) {
+// Adds a path to the one being built (a closed path without its last straight piece: the close draws it).
+void add_path(Painter& p, const View& v, const CurvePath& c) {
   p.move_to(v.map(c.start));
   // A closed path's last straight piece is the close itself.
   const size_t n = c.pieces.size() - (c.closed && c.pieces.size() > 1 && c.pieces.back().straight ? 1 : 0);
@@ -78,7 +79,29 @@ void draw_path(Painter& p, const View& v, const CurvePath& c) {
     else p.curve_to(v.map(q.c1), v.map(q.c2), v.map(q.end));
   }
   if (c.closed) p.close();
+}
+
+void draw_path(Painter& p, const View& v, const CurvePath& c) {
+  add_path(p, v, c);
   p.stroke();
+}
+
+// The filled areas: every outline in one path, filled by the even-odd rule.
+void draw_fills(Painter& p, const View& v, const Reconstruction& r, bool curves, const Rgb& ink) {
+  if (r.outlines.empty()) return;
+  p.begin_layer("fills", "filled areas", {Style::Paint::Fill, ink, 0, 1});
+  if (curves && !r.outline_curves.empty()) {
+    for (const CurvePath& c : r.outline_curves) add_path(p, v, c);
+  } else {
+    for (const auto& ring : r.outlines) {
+      if (ring.empty()) continue;
+      p.move_to(v.map(ring[0]));
+      for (size_t i = 1; i < ring.size(); ++i) p.line_to(v.map(ring[i]));
+      p.close();
+    }
+  }
+  p.fill();
+  p.end_layer();
 }
 
 std::string width_label(double w) {
@@ -98,6 +121,7 @@ void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions&
   }
   if (opt.debug_layer) draw_debug(p, v, in);
   const Rgb ink = opt.debug_layer ? Rgb{0.1, 0.65, 0.2} : parse_color(opt.color);
+  if (!opt.debug_layer) draw_fills(p, v, r, paths.curves, ink);
   if (!opt.debug_layer) {
     // One layer of lines, or one a width class when there are several.
     const size_t classes = paths.class_widths.size();

@@ -52,13 +52,15 @@ public:
   // Strokes the path built since the last stroke in the layer's style (its colour: the last
   // color() given in the layer, if any).
   virtual void stroke() = 0;
+  // Fills the path built since the last stroke or fill in the layer's colour, by the even-odd rule.
+  virtual void fill() = 0;
   // The stroke colour of the next paths of this layer.
   virtual void color(const Rgb& c) = 0;
   // A filled disc in the layer's colour.
   virtual void dot(Vec2 centre, double radius) = 0;
 };
 
-// Draws the whole page: background, debug layers, the lines by width class, the dots.
+// Draws the whole page: background, debug layers, the filled areas, the lines by width class, the dots.
 void draw(Painter& p, const View& v, const ExportInput& in, const ExportOptions& options, const PlotPaths& paths,
           bool opaque_page);
 

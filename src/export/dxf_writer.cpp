@@ -107,6 +107,7 @@ void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const Expo
   if (paths.class_widths.size() <= 1) layers.push_back("lines");
   else for (size_t c = 0; c < paths.class_widths.size(); ++c) layers.push_back("width-" + std::to_string(c + 1));
   if (!r.isolated.empty()) layers.push_back("isolated");
+  if (!r.outlines.empty()) layers.push_back("fills");
 
   // The entities first (their handles and the extents), into a buffer.
   std::ostringstream body;
@@ -160,6 +161,34 @@ void write_dxf(std::ostream& out, const ExportInput& in, bool curves, const Expo
     entity("LWPOLYLINE", layer, "AcDbPolyline", rgb, colored);
     e.tag(90, pts.size()), e.tag(70, c.closed ? 1 : 0);
     for (const Vec2& q : pts) e.tag(10, X(q.x)), e.tag(20, Y(q.y)), grow(X(q.x), Y(q.y));
+  }
+  if (!r.outlines.empty()) {
+    // The filled areas: each outline a closed LWPOLYLINE (what a cutter follows), and all of them
+    // the boundary paths of one solid HATCH filled by odd parity (what an editor shows filled).
+    std::vector<std::vector<Vec2>> rings;
+    if (curves && !r.outline_curves.empty()) {
+      for (const CurvePath& c : r.outline_curves) {
+        std::vector<Vec2> pts = flatten_curve(c, options.chord_error);
+        if (pts.size() > 2) pts.pop_back();
+        rings.push_back(std::move(pts));
+      }
+    } else {
+      rings = r.outlines;
+    }
+    for (const auto& ring : rings) {
+      entity("LWPOLYLINE", "fills", "AcDbPolyline");
+      e.tag(90, ring.size()), e.tag(70, 1);
+      for (const Vec2& q : ring) e.tag(10, X(q.x)), e.tag(20, Y(q.y)), grow(X(q.x), Y(q.y));
+    }
+    entity("HATCH", "fills", "AcDbHatch");
+    e.point(10, 0.0, 0.0), e.tag(210, 0.0), e.tag(220, 0.0), e.tag(230, 1.0);
+    e.tag(2, "SOLID"), e.tag(70, 1), e.tag(71, 0), e.tag(91, rings.size());
+    for (const auto& ring : rings) {
+      e.tag(92, 2 + 1), e.tag(72, 0), e.tag(73, 1), e.tag(93, ring.size());  // an external polyline path, closed, no bulges
+      for (const Vec2& q : ring) e.tag(10, X(q.x)), e.tag(20, Y(q.y));
+      e.tag(97, 0);
+    }
+    e.tag(75, 0), e.tag(76, 1), e.tag(98, 0);  // odd parity, a predefined pattern, no seed points
   }
   for (const IsolatedVertex& v : r.isolated) {
     entity("POINT", "isolated", "AcDbPoint");

@@ -50,6 +50,10 @@ public:
   void curve_to(Vec2 a, Vec2 b, Vec2 p) override { cairo_curve_to(cr_, a.x, a.y, b.x, b.y, p.x, p.y); }
   void close() override { cairo_close_path(cr_); }
   void stroke() override { cairo_stroke(cr_); }
+  void fill() override {
+    cairo_set_fill_rule(cr_, CAIRO_FILL_RULE_EVEN_ODD);
+    cairo_fill(cr_);
+  }
   void color(const Rgb& c) override { cairo_set_source_rgba(cr_, c.r, c.g, c.b, stack_.empty() ? 1.0 : stack_.back().alpha); }
   void dot(Vec2 c, double r) override {
     cairo_new_sub_path(cr_);
@@ -132,7 +136,7 @@ std::string png_bytes(const ExportInput& in, const ExportOptions& opt) {
 } // namespace
 
 bool uses_curves(Format f, const ExportOptions& opt, const Reconstruction& r) {
-  if (r.curves.empty() || opt.curves == CurveUse::Off) return false;
+  if ((r.curves.empty() && r.outline_curves.empty()) || opt.curves == CurveUse::Off) return false;
   if (opt.curves == CurveUse::On) return true;
   return f == Format::Svg || f == Format::Pdf || f == Format::Ps || f == Format::Eps || f == Format::Png;
 }

@@ -194,6 +194,7 @@ PlotPaths plot_paths(const Reconstruction& r, const PlotOptions& o) {
       length[c] += dist(r.vertices[chains[c].vertices[i - 1]], r.vertices[chains[c].vertices[i]]);
   }
   PlotPaths out;
+  out.curves = curves;
   std::vector<int> cls;
   out.class_widths = width_classes(width, length, o.auto_width ? o.width_classes : 1, cls);
 

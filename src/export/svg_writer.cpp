@@ -99,6 +99,13 @@ public:
     if (!color_.empty()) out_ << " stroke=\"" << color_ << '"';
     out_ << " d=\"" << d << "\"/>\n";
   }
+  void fill() override {
+    const std::string d = d_.str();
+    d_.str("");
+    d_.clear();
+    if (d.empty()) return;
+    out_ << "<path id=\"f" << ++fills_ << "\" fill-rule=\"evenodd\" d=\"" << d << "\"/>\n";
+  }
   void dot(Vec2 c, double r) override { out_ << "<circle cx=\"" << num_(c.x) << "\" cy=\"" << num_(c.y) << "\" r=\"" << num_(r) << "\"/>\n"; }
   void page(double w, double h) { w_ = w, h_ = h; }
 
@@ -108,7 +115,7 @@ private:
   std::ostringstream d_;
   double w_ = 0, h_ = 0;
   int depth_ = 0;
-  size_t paths_ = 0;
+  size_t paths_ = 0, fills_ = 0;
   std::string color_;  // the next paths' own stroke colour (empty: the layer's)
 };
 

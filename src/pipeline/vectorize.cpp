@@ -3,9 +3,14 @@
 
 #include "pipeline/ink_colours.h"
 #include "pipeline/point_scale.h"
+#include "outline/boundary_loops.h"
+#include "outline/fill_regions.h"
+#include "raster/page_distance.h"
+#include "raster/stroke_width.h"
 
 #include "otvec/errors.h"
 #include "otvec/memory_limit.h"
+#include "otvec/outlines.h"
 
 #include <algorithm>
 #include <chrono>
@@ -46,14 +51,67 @@ constexpr double kTangentialPerNormal = 3;
 // share of the engine's tolerance.
 constexpr double kImageCurveTolerance = 0.5, kCurvePerTolerance = 0.5;
 
+// Outlines keep within this RMS distance of the ink's boundary, pixels.
+constexpr double kOutlineTolerance = 0.5;
+
 void say(const VectorizeOptions& o, const std::string& what) {
   if (o.stage) o.stage(what);
 }
 
+// The filled areas of an image: their regions' boundaries, simplified; their points leave `out.input`.
+struct Fills {
+  std::vector<std::vector<Vec2>> loops;     // the boundaries, as traced on the pixels
+  std::vector<std::vector<Vec2>> outlines;  // ... simplified
+  double mass = 0;                          // the points taken out
+};
+
+Fills trace_fills(VectorizeResult& out, const InkMask& mask, const VectorizeOptions& opt) {
+  Fills f;
+  if (!out.image || mask.width <= 0 || opt.trace == TraceMode::Centerline || opt.raster.mode != RasterMode::Gray) return f;
+  say(opt, "finding filled areas");
+  const detail::FillRegions regions = detail::fill_regions(mask, opt.trace == TraceMode::Outline);
+  out.fill_regions = regions.regions;
+  if (regions.regions == 0) return f;
+  f.loops = detail::boundary_loops(regions.fill, mask.width, mask.height, mask.unit);
+  {
+    // Specks are a share of the strokes' ink, not of the areas' (a filled disc is a blob no longer
+    // than twice its width).
+    cv::Mat strokes(mask.height, mask.width, CV_8U);
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x) {
+        const size_t i = static_cast<size_t>(y) * mask.width + x;
+        strokes.at<uint8_t>(y, x) = mask.ink[i] && !regions.fill[i] ? 255 : 0;
+      }
+    out.speck_fraction = detail::speck_fraction(strokes, detail::page_distance(strokes));
+  }
+  std::vector<WeightedPoint>& pts = out.input.points;
+  const double total = out.input.total_mass();
+  auto in_fill = [&](const WeightedPoint& p) {
+    const double cx = std::floor(p.x / mask.unit), cy = std::floor(p.y / mask.unit);
+    return cx >= 0 && cy >= 0 && cx < mask.width && cy < mask.height &&
+           regions.fill[static_cast<size_t>(cy) * mask.width + static_cast<size_t>(cx)];
+  };
+  for (const WeightedPoint& p : pts)
+    if (in_fill(p)) f.mass += p.mass;
+  pts.erase(std::remove_if(pts.begin(), pts.end(), in_fill), pts.end());
+  out.fill_share = total > 0 ? f.mass / total : 0;
+  ReconstructOptions eo;
+  eo.seed = opt.engine.seed;
+  eo.threads = opt.engine.threads;
+  eo.tolerance = (opt.outline_tolerance > 0 ? opt.outline_tolerance : kOutlineTolerance * mask.unit);
+  eo.tangential_tolerance = kTangentialPerNormal * eo.tolerance;
+  say(opt, std::to_string(f.loops.size()) + " outlines of " + std::to_string(regions.regions) + " filled areas");
+  f.outlines = simplify_outlines(f.loops, eo);
+  return f;
+}
+
 VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& opt, const std::string& name,
                     Clock::time_point start) {
+  const auto read = Clock::now();
+  out.seconds_load = seconds_between(start, read);
+  const Fills fills = trace_fills(out, mask, opt);
   const auto loaded = Clock::now();
-  out.seconds_load = seconds_between(start, loaded);
+  out.seconds_outlines = seconds_between(read, loaded);
   const std::vector<WeightedPoint>& points = out.input.points;
   const double limit = opt.max_memory > 0 ? static_cast<double>(opt.max_memory) : static_cast<double>(default_memory_limit());
   const double need = points.size() * kEngineBytesPerPoint;
@@ -89,11 +147,18 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
                            : out.image ? (out.speck_fraction > kHeavySpeckFraction ? kSpeckledComponentRelevance : kImageComponentRelevance)
                                        : 0;
-  say(opt, std::to_string(points.size()) + " points, reconstructing");
-  try {
-    out.reconstruction = opt.reconstruct ? opt.reconstruct(points, eo) : reconstruct(points, eo);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(name + ": " + e.what());
+  if (points.empty() && !fills.outlines.empty()) {
+    // All the ink is in filled areas: no stroke to reconstruct.
+    out.reconstruction = {};
+    out.reconstruction.result.total_mass = 0;
+    for (size_t i = 0; i < eo.levels.size(); ++i) out.reconstruction.levels.emplace_back();
+  } else {
+    say(opt, std::to_string(points.size()) + " points, reconstructing");
+    try {
+      out.reconstruction = opt.reconstruct ? opt.reconstruct(points, eo) : reconstruct(points, eo);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(name + ": " + e.what());
+    }
   }
   const auto reconstructed = Clock::now();
   out.seconds_reconstruct = seconds_between(loaded, reconstructed);
@@ -126,7 +191,13 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
                                               : kCurvePerTolerance * engine_tolerance;
     fit_curves(out.reconstruction.result, co, points);
     for (auto& level : out.reconstruction.levels) fit_curves(level, co, points);
+    if (!fills.outlines.empty()) {
+      out.reconstruction.result.outline_curves = fit_outline_curves(fills.outlines, co, fills.loops);
+      for (auto& level : out.reconstruction.levels) level.outline_curves = out.reconstruction.result.outline_curves;
+    }
   }
+  out.reconstruction.result.outlines = fills.outlines;
+  for (auto& level : out.reconstruction.levels) level.outlines = fills.outlines;
   out.seconds_curves = seconds_between(tidied, Clock::now());
   if (!out.colour.empty()) {
     detail::colour_edges(out.reconstruction.result, out.colour);
@@ -137,7 +208,7 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   double left = 0;
   for (const IsolatedVertex& v : r.isolated) left += v.mass;
   for (const ResultEdge& e : r.filtered_edges) left += e.mass;
-  const double total = out.input.total_mass();
+  const double total = out.input.total_mass() + fills.mass;
   out.ink_left_out = total > 0 ? std::min(1.0, left / total) : 0;
   if (out.image && out.ink_left_out > kLeftOutWarning)
     out.warnings.push_back(name + ": " + std::to_string(static_cast<int>(std::lround(100 * out.ink_left_out))) +

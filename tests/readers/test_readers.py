@@ -169,3 +169,24 @@ def test_a_scanned_page_of_small_text_keeps_its_ink(tmp_path):
     stats = json.loads((tmp_path / "page.json").read_text())
     assert stats["ink_left_out"] <= 0.10, stats["ink_left_out"]
     assert stats["edges"] > stats["isolated_vertices"]
+
+
+def test_a_silhouettes_dxf_is_a_solid_hatch_and_closed_outlines(tmp_path, caplog):
+    # The filled area: each outline a closed LWPOLYLINE on the "fills" layer, all of them the
+    # boundary paths of one solid HATCH (odd parity), as ezdxf reads them.
+    otvec(os.path.join(SAMPLES, "si_horse.png"), "-o", tmp_path / "horse.dxf", "--stats", tmp_path / "horse.json")
+    stats = json.loads((tmp_path / "horse.json").read_text())
+    outlines = stats["fills"]["outlines"]
+    assert outlines >= 1 and stats["edges"] == 0
+    doc = read_strictly(tmp_path / "horse.dxf", caplog)
+    msp = doc.modelspace()
+    rings = [p for p in msp.query("LWPOLYLINE") if p.dxf.layer == "fills"]
+    assert len(rings) == outlines and all(p.closed for p in rings)
+    hatches = msp.query("HATCH")
+    assert len(hatches) == 1
+    h = hatches[0]
+    assert h.dxf.solid_fill == 1 and h.dxf.pattern_name == "SOLID" and h.dxf.hatch_style == 0
+    assert len(h.paths) == outlines
+    # The horse's outline spans the drawing: 400 x 328 px at 96 dpi, in mm.
+    xs = [x for p in rings for x, *_ in p.get_points()]
+    assert max(xs) - min(xs) == pytest.approx(380 * 25.4 / 96, rel=0.05)
