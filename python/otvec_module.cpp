@@ -86,6 +86,17 @@ class Result {
     return level_ < 0 ? run_->v.reconstruction.result : run_->v.reconstruction.levels[static_cast<size_t>(level_)];
   }
 
+  py::list outlines() const {
+    py::list out;
+    for (const auto& ring : rec().outlines) {
+      py::array_t<double> a({ring.size(), size_t{2}});
+      auto m = a.mutable_unchecked<2>();
+      for (size_t i = 0; i < ring.size(); ++i) m(i, 0) = ring[i].x, m(i, 1) = ring[i].y;
+      out.append(a);
+    }
+    return out;
+  }
+
   py::list polylines() const {
     const otvec::Reconstruction& r = rec();
     py::list out;
@@ -357,6 +368,9 @@ PYBIND11_MODULE(_otvec, m) {
       .def_property_readonly("vertices", &Result::vertices, "(n, 2) vertex positions")
       .def_property_readonly("edges", &Result::edges, "(e, 2) vertex indices of the kept edges")
       .def_property_readonly("isolated", &Result::isolated, "(m, 3) isolated vertices: x, y, mass")
+      .def_property_readonly("outlines", &Result::outlines,
+                             "the filled areas: list of (k, 2) float arrays, each a closed outline (not repeating its "
+                             "first point), filled by the even-odd rule (holes are outlines too)")
       .def_property_readonly("cost", &Result::cost, "total transport cost")
       .def_property_readonly("normal_cost", &Result::normal_cost)
       .def_property_readonly("tangential_cost", &Result::tangential_cost)

@@ -190,3 +190,16 @@ def test_threads_release_the_gil():
     for t in threads:
         t.join()
     assert out == [alone, alone]
+
+
+def test_a_silhouette_is_filled_outlines_as_on_the_command_line(cli, tmp_path):
+    """The horse is one filled area: its outlines, and no stroke; the same SVG as the CLI's."""
+    path = os.path.join(SAMPLES, "si_horse.png")
+    r = otvec.vectorize(path)
+    assert len(r.outlines) >= 1 and len(r.edges) == 0
+    outer = max(r.outlines, key=len)
+    assert outer.shape[1] == 2 and 50 < len(outer) < 400
+    assert len(otvec.vectorize(path, trace="centerline").outlines) == 0
+    out = tmp_path / "horse.svg"
+    assert run_cli(cli, path, "-o", str(out)).returncode == 0
+    assert r.to_svg() == out.read_text()
