@@ -41,6 +41,8 @@ bool on_axis(const cv::Mat& d, int x, int y) {
 
 } // namespace
 
+double narrowest_area_width() { return 2 * kWidestPerThick * kMinThickRadius - 1; }
+
 FillRegions fill_regions(const InkMask& mask, bool all) {
   FillRegions out;
   out.fill.assign(mask.ink.size(), 0);

@@ -25,4 +25,8 @@ struct FillRegions {
 //! With `all`, every region (outline tracing).
 FillRegions fill_regions(const InkMask& mask, bool all);
 
+//! The narrowest stroke width, pixels (2 D - 1 at a ridge pixel D from the page), that a region
+//! traced as an area has somewhere: a page whose strokes are all narrower has none.
+double narrowest_area_width();
+
 } // namespace otvec::detail

@@ -68,6 +68,12 @@ struct Fills {
 Fills trace_fills(VectorizeResult& out, const InkMask& mask, const VectorizeOptions& opt) {
   Fills f;
   if (!out.image || mask.width <= 0 || opt.trace == TraceMode::Centerline || opt.raster.mode != RasterMode::Gray) return f;
+  if (opt.trace == TraceMode::Auto) {
+    // Most pages: no stroke wide enough anywhere (the front end measured each pixel's).
+    double widest = 0;
+    for (const WeightedPoint& p : out.input.points) widest = std::max(widest, p.width);
+    if (widest < (detail::narrowest_area_width() - 1) * mask.unit) return f;
+  }
   say(opt, "finding filled areas");
   const detail::FillRegions regions = detail::fill_regions(mask, opt.trace == TraceMode::Outline);
   out.fill_regions = regions.regions;
