@@ -99,6 +99,19 @@ TEST(Fills, ASilhouetteComesBackAsItsOutlineWithItsHole) {
   EXPECT_LT(v.ink_left_out, 0.01);  // the area's ink is drawn
 }
 
+TEST(Fills, ALargeAreaIsNeitherHollowNorReadAsLightInk) {
+  // Far wider than the page's flattening (30 px) and its polarity filter: a third of the page.
+  cv::Mat img(1000, 1200, CV_8U, cv::Scalar(255));
+  cv::ellipse(img, {600, 500}, {450, 330}, 20, 0, 360, cv::Scalar(0), cv::FILLED, cv::LINE_8);
+  const VectorizeResult v = run_on(img);
+  EXPECT_FALSE(v.inverted);
+  EXPECT_EQ(v.fill_regions, 1u);
+  const Reconstruction& r = v.reconstruction.result;
+  ASSERT_EQ(r.outlines.size(), 1u);
+  const double ink = cv::countNonZero(img < 128);
+  EXPECT_NEAR(filled_area(r.outlines), ink, 0.01 * ink);
+}
+
 TEST(Fills, CirclesComeBackAsAFewSmoothPieces) {
   cv::Mat img(300, 300, CV_8U, cv::Scalar(255));
   cv::circle(img, {150, 150}, 80, cv::Scalar(0), cv::FILLED, cv::LINE_8);

@@ -42,6 +42,8 @@ constexpr double kChromaNoise = 0.02;
 // Which tone is ink: pixels this many median absolute deviations of the page's tone from it,
 // and at least this far in luminance, count as ink on their side.
 constexpr double kInkDeviations = 5, kMinInkContrast = 0.05;
+// ... the side with more of them, when the other has under this share of its count.
+constexpr double kClearSide = 2.0 / 3;
 // ... the page's tone taken by a median filter over this radius (px), on a copy this many times smaller.
 constexpr double kPolarityRadius = 30;
 constexpr int kPolarityScale = 5;
@@ -233,6 +235,9 @@ double otsu(const std::array<double, kBins>& hist) {
   return (best_i + 1.0) / kBins;  // the first bin above the split
 }
 
+// The page is never darker than this share of the paper's tone (light ink: never lighter by as much).
+constexpr float kDarkestPage = 0.25f;
+
 // The page at a large scale, for flattening uneven light: a closing (dark ink) or an opening
 // (light ink) that removes strokes narrower than the radius, computed at a reduced size.
 cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
@@ -244,6 +249,14 @@ cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
   cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k});
   cv::Mat bg;
   cv::morphologyEx(small, bg, dark_ink ? cv::MORPH_CLOSE : cv::MORPH_OPEN, kernel);
+  // An area of ink wider than the radius stays in the closing: the page is never taken to be
+  // darker than kDarkestPage of the paper's tone (the median), so that such an area stays ink
+  // (shadows and falling light on a photo of a page darken it far less).
+  std::vector<float> tones(small.begin<float>(), small.end<float>());
+  std::nth_element(tones.begin(), tones.begin() + tones.size() / 2, tones.end());
+  const float paper = tones[tones.size() / 2];
+  if (dark_ink) bg = cv::max(bg, kDarkestPage * paper);
+  else bg = cv::min(bg, 1 - kDarkestPage * (1 - paper));
   cv::GaussianBlur(bg, bg, cv::Size(), k / 2.0);
   cv::Mat full;
   cv::resize(bg, full, lum.size(), 0, 0, cv::INTER_LINEAR);
@@ -252,9 +265,10 @@ cv::Mat estimate_background(const cv::Mat& lum, double radius, bool dark_ink) {
 
 // Which tone is ink, from structure: the page is what a large median filter sees (its tone
 // may change across the page, as under a shadow), and ink is what lies far from it on one side.
-// The side with more pixels beyond kInkDeviations median absolute deviations of the residual
-// (and at least kMinInkContrast) is ink. A tie (no such pixels) falls back to the minority
-// tone: a light page (median luminance above 1/2) has dark ink.
+// The side with clearly more pixels (the other under kClearSide of it) beyond kInkDeviations
+// median absolute deviations of the residual (and at least kMinInkContrast) is ink. Otherwise
+// (no such pixels, or about as many either side: the edges of an area of ink wider than the
+// filter) the minority tone is: a light page (median luminance above 1/2) has dark ink.
 bool is_dark_ink(const Pixels& px) {
   const int rows = px.img.rows, cols = px.img.cols;
   if (rows == 0 || cols == 0) return true;
@@ -310,7 +324,8 @@ bool is_dark_ink(const Pixels& px) {
     if (i < median - reach) darker += hist[i];
     if (i > median + reach) lighter += hist[i];
   }
-  if (darker != lighter) return darker > lighter;
+  // One side clearly more (a large silhouette has about as many of either, at its edges).
+  if (std::min(darker, lighter) < kClearSide * std::max(darker, lighter)) return darker > lighter;
   double acc = 0;
   int lum_median = kBins - 1;
   for (int i = 0; i < kBins; ++i) {
