@@ -18,7 +18,9 @@ namespace otvec {
 std::vector<std::vector<Vec2>> simplify_outlines(const std::vector<std::vector<Vec2>>& loops, const ReconstructOptions& engine);
 
 //! \brief Curves for closed outlines (see fit_curves): one closed path an outline of at least
-//! three vertices, fitted to `ink` (the boundary samples; empty: the outlines), corners kept.
+//! three vertices, each fitted to its own loop of `ink` (the boundary samples, in the outlines'
+//! order; none: the outline), corners kept. No two cross: a loop of a few sides that a curve
+//! crosses (a pinhole by the edge) is left out, other crossing outlines keep their polygons.
 std::vector<CurvePath> fit_outline_curves(const std::vector<std::vector<Vec2>>& outlines, const CurveOptions& options,
                                           const std::vector<std::vector<Vec2>>& ink);
 

@@ -1,7 +1,9 @@
 // Outlines of filled areas (see outlines.h).
 #include "otvec/outlines.h"
 
+#include "curves/curve_crossings.h"
 #include "geometry/point_grid.h"
+#include "otvec/polylines.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +14,9 @@ namespace {
 
 // Loops of at most this many points are kept as they are (a speck's few sides).
 constexpr size_t kFewPoints = 8;
+// Curves that cross are looked for on chords this close to them, this many rounds at most.
+constexpr double kCrossingChord = 0.1;
+constexpr int kCrossingRounds = 4;
 // Loops of fewer points are simplified on one thread.
 constexpr size_t kThreadedPoints = 5000;
 
@@ -97,12 +102,34 @@ Reconstruction outline_cycles(const std::vector<std::vector<Vec2>>& outlines) {
 
 std::vector<CurvePath> fit_outline_curves(const std::vector<std::vector<Vec2>>& outlines, const CurveOptions& options,
                                           const std::vector<std::vector<Vec2>>& ink) {
-  Reconstruction r = outline_cycles(outlines);
-  std::vector<WeightedPoint> pts;
-  for (const auto& loop : ink)
-    for (const Vec2& p : loop) pts.push_back({p.x, p.y, 1.0, 0.0});
-  fit_curves(r, options, pts);
-  return std::move(r.curves);
+  // Each outline fitted to its own loop's samples.
+  std::vector<CurvePath> out, polygons;
+  for (size_t i = 0; i < outlines.size(); ++i) {
+    const std::vector<Vec2>& ring = outlines[i];
+    if (ring.size() < 3) continue;
+    Reconstruction r = outline_cycles({ring});
+    std::vector<WeightedPoint> pts;
+    if (i < ink.size())
+      for (const Vec2& p : ink[i]) pts.push_back({p.x, p.y, 1.0, 0.0});
+    polygons.push_back(polyline_path(r, chain_polylines(r).front()));
+    fit_curves(r, options, pts);
+    out.push_back(r.curves.empty() ? polygons.back() : r.curves.front());
+  }
+  // A loop of a few sides that a curve crosses (a pinhole the width of the tolerance from the
+  // edge) is left out of the curves; other outlines whose curves cross go back to their polygons
+  // (which do not).
+  std::vector<char> crossing = detail::crossing_paths(out, kCrossingChord);
+  std::vector<CurvePath> kept, kept_polygons;
+  for (size_t k = 0; k < out.size(); ++k)
+    if (!crossing[k] || polygons[k].pieces.size() > kFewPoints) kept.push_back(std::move(out[k])), kept_polygons.push_back(std::move(polygons[k]));
+  for (int round = 0; round < kCrossingRounds; ++round) {
+    crossing = detail::crossing_paths(kept, kCrossingChord);
+    bool any = false;
+    for (size_t k = 0; k < kept.size(); ++k)
+      if (crossing[k]) kept[k] = kept_polygons[k], any = true;
+    if (!any) break;
+  }
+  return kept;
 }
 
 } // namespace otvec

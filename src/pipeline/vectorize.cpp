@@ -12,6 +12,8 @@
 #include "otvec/memory_limit.h"
 #include "otvec/outlines.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,6 +55,9 @@ constexpr double kImageCurveTolerance = 0.5, kCurvePerTolerance = 0.5;
 
 // Outlines keep within this RMS distance of the ink's boundary, pixels.
 constexpr double kOutlineTolerance = 0.5;
+// A loop enclosing less than this many square pixels (a speck or a pinhole of one or two pixels, as
+// potrace's default "turd size") is left out.
+constexpr double kMinOutlineArea = 2;
 
 void say(const VectorizeOptions& o, const std::string& what) {
   if (o.stage) o.stage(what);
@@ -78,7 +83,25 @@ Fills trace_fills(VectorizeResult& out, const InkMask& mask, const VectorizeOpti
   const detail::FillRegions regions = detail::fill_regions(mask, opt.trace == TraceMode::Outline);
   out.fill_regions = regions.regions;
   if (regions.regions == 0) return f;
-  f.loops = detail::boundary_loops(regions.fill, mask.width, mask.height, mask.unit);
+  // With curves, slits and pinholes a pixel wide (between the strands of a brushed tail) are
+  // closed: a curve cannot run up and down a slit narrower than its tolerance without crossing.
+  std::vector<uint8_t> closed = regions.fill;
+  if (opt.curves) {
+    cv::Mat m(mask.height, mask.width, CV_8U, closed.data());
+    cv::morphologyEx(m, m, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}), {-1, -1}, 1,
+                     cv::BORDER_CONSTANT, cv::Scalar(0));
+  }
+  f.loops = detail::boundary_loops(closed, mask.width, mask.height, mask.unit);
+  // Specks and pinholes of a pixel or two are no outline.
+  auto tiny = [&](const std::vector<Vec2>& loop) {
+    double a = 0;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Vec2 p = loop[i], q = loop[(i + 1) % loop.size()];
+      a += p.x * q.y - q.x * p.y;
+    }
+    return std::abs(a / 2) < kMinOutlineArea * mask.unit * mask.unit;
+  };
+  f.loops.erase(std::remove_if(f.loops.begin(), f.loops.end(), tiny), f.loops.end());
   {
     // Specks are a share of the strokes' ink, not of the areas' (a filled disc is a blob no longer
     // than twice its width).
