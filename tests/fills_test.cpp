@@ -165,6 +165,16 @@ TEST(Fills, AMixedPageHasBothAndCenterlineModeNone) {
   EXPECT_NE(result_bytes(Format::Json, in, {}).find("\"evenodd\""), std::string::npos);
 }
 
+TEST(Fills, OutlineModeOnSpecksAloneDrawsNothingWithoutError) {
+  // Specks of one or two pixels are left out of the outlines: nothing is left, and that is no error.
+  cv::Mat img(50, 50, CV_8U, cv::Scalar(255));
+  img.at<uint8_t>(10, 10) = 0;
+  img.at<uint8_t>(30, 20) = img.at<uint8_t>(30, 21) = 0;
+  const VectorizeResult v = run_on(img, TraceMode::Outline);
+  EXPECT_TRUE(v.reconstruction.result.outlines.empty());
+  EXPECT_TRUE(v.reconstruction.result.edges.empty());
+}
+
 TEST(Fills, OutlineModeTracesEveryRegionsBoundary) {
   cv::Mat img(300, 300, CV_8U, cv::Scalar(255));
   cv::rectangle(img, {40, 40}, {260, 260}, cv::Scalar(0), 5);

@@ -58,4 +58,13 @@ std::vector<std::vector<Vec2>> boundary_loops(const std::vector<uint8_t>& on, in
   return loops;
 }
 
+double loop_area(const std::vector<Vec2>& loop) {
+  double a = 0;
+  for (size_t i = 0, n = loop.size(); i < n; ++i) {
+    const Vec2 p = loop[i], q = loop[(i + 1) % n];
+    a += p.x * q.y - q.x * p.y;
+  }
+  return a / 2;
+}
+
 } // namespace otvec::detail

@@ -15,4 +15,8 @@ namespace otvec::detail {
 //! is at ((x + 0.5) unit, (y + 0.5) unit). Loops in the order of their top-left points.
 std::vector<std::vector<Vec2>> boundary_loops(const std::vector<uint8_t>& on, int width, int height, double unit);
 
+//! The signed area a closed loop encloses (shoelace formula; positive when it runs clockwise on
+//! the screen, y down).
+double loop_area(const std::vector<Vec2>& loop);
+
 } // namespace otvec::detail

@@ -2,6 +2,7 @@
 #include "otvec/outlines.h"
 
 #include "curves/curve_crossings.h"
+#include "outline/boundary_loops.h"
 #include "geometry/point_grid.h"
 #include "otvec/polylines.h"
 
@@ -19,15 +20,6 @@ constexpr double kCrossingChord = 0.1;
 constexpr int kCrossingRounds = 4;
 // Loops of fewer points are simplified on one thread.
 constexpr size_t kThreadedPoints = 5000;
-
-double signed_area(const std::vector<Vec2>& ring) {
-  double a = 0;
-  for (size_t i = 0, n = ring.size(); i < n; ++i) {
-    const Vec2 p = ring[i], q = ring[(i + 1) % n];
-    a += p.x * q.y - q.x * p.y;
-  }
-  return a / 2;
-}
 
 // The index of the loop point nearest to p.
 size_t nearest_index(const detail::PointGrid& grid, const std::vector<WeightedPoint>& pts, Vec2 p) {
@@ -68,7 +60,7 @@ std::vector<Vec2> simplify_loop(const std::vector<Vec2>& loop, const Reconstruct
   std::vector<Vec2> ring;
   for (const auto& [i, v] : order) ring.push_back(r.vertices[v]);
   // Without area (a sliver the engine made one segment), or turned the other way round: as given.
-  const double a = signed_area(ring), a0 = signed_area(loop);
+  const double a = detail::loop_area(ring), a0 = detail::loop_area(loop);
   if (ring.size() < 3 || !(a * a0 > 0)) return loop;
   return ring;
 }

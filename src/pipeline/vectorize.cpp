@@ -93,14 +93,7 @@ Fills trace_fills(VectorizeResult& out, const InkMask& mask, const VectorizeOpti
   }
   f.loops = detail::boundary_loops(closed, mask.width, mask.height, mask.unit);
   // Specks and pinholes of a pixel or two are no outline.
-  auto tiny = [&](const std::vector<Vec2>& loop) {
-    double a = 0;
-    for (size_t i = 0; i < loop.size(); ++i) {
-      const Vec2 p = loop[i], q = loop[(i + 1) % loop.size()];
-      a += p.x * q.y - q.x * p.y;
-    }
-    return std::abs(a / 2) < kMinOutlineArea * mask.unit * mask.unit;
-  };
+  auto tiny = [&](const std::vector<Vec2>& loop) { return std::abs(detail::loop_area(loop)) < kMinOutlineArea * mask.unit * mask.unit; };
   f.loops.erase(std::remove_if(f.loops.begin(), f.loops.end(), tiny), f.loops.end());
   {
     // Specks are a share of the strokes' ink, not of the areas' (a filled disc is a blob no longer
@@ -176,10 +169,9 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
                            : out.image ? (out.speck_fraction > kHeavySpeckFraction ? kSpeckledComponentRelevance : kImageComponentRelevance)
                                        : 0;
-  if (points.empty() && !fills.outlines.empty()) {
-    // All the ink is in filled areas: no stroke to reconstruct.
+  if (points.empty() && fills.mass > 0) {
+    // All the ink is in filled areas (or specks too small to outline): no stroke to reconstruct.
     out.reconstruction = {};
-    out.reconstruction.result.total_mass = 0;
     for (size_t i = 0; i < eo.levels.size(); ++i) out.reconstruction.levels.emplace_back();
   } else {
     say(opt, std::to_string(points.size()) + " points, reconstructing");
