@@ -1,6 +1,7 @@
 // The curve stage: shapes drawn with OpenCV come back as few pieces close to the drawing, corners
 // stay corners, straight lines stay single segments, and the pieces meet smoothly elsewhere.
 #include "helpers.h"
+#include "image_helpers.h"
 #include "otvec/curves.h"
 #include "otvec/export.h"
 #include "otvec/polylines.h"
@@ -19,14 +20,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPeak = 1.25 * 0.5;
 
 VectorizeResult run_on(const cv::Mat& gray) {
-  PixelView view;
-  view.data = gray.data;
-  view.width = gray.cols;
-  view.height = gray.rows;
-  view.row_bytes = gray.step;
   VectorizeOptions o;
   o.curves = true;
-  return vectorize_pixels(view, o, "test");
+  return vectorize_pixels(test::pixel_view(gray), o, "test");
 }
 
 size_t pieces(const Reconstruction& r) {

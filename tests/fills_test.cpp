@@ -2,6 +2,7 @@
 // close to the drawn shape, strokes stay centerlines whatever their width, and a page with both
 // has both.
 #include "helpers.h"
+#include "image_helpers.h"
 #include "otvec/export.h"
 #include "otvec/outlines.h"
 #include "otvec/vectorize.h"
@@ -18,15 +19,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 VectorizeResult run_on(const cv::Mat& gray, TraceMode trace = TraceMode::Auto, bool curves = false) {
-  PixelView view;
-  view.data = gray.data;
-  view.width = gray.cols;
-  view.height = gray.rows;
-  view.row_bytes = gray.step;
   VectorizeOptions o;
   o.trace = trace;
   o.curves = curves;
-  return vectorize_pixels(view, o, "test");
+  return vectorize_pixels(test::pixel_view(gray), o, "test");
 }
 
 double signed_area(const std::vector<Vec2>& ring) {

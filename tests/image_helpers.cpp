@@ -8,6 +8,16 @@
 
 namespace otvec::test {
 
+PixelView pixel_view(const cv::Mat& img) {
+  PixelView view;
+  view.data = img.data;
+  view.width = img.cols;
+  view.height = img.rows;
+  view.channels = img.channels();
+  view.row_bytes = img.step;
+  return view;
+}
+
 TempDir::TempDir() {
   std::random_device rd;
   dir_ = std::filesystem::temp_directory_path() / ("otvec-test-" + std::to_string(rd()) + std::to_string(rd()));

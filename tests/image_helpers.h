@@ -1,6 +1,8 @@
 #pragma once
 // Temporary folders and images drawn with OpenCV for the tests.
 
+#include "otvec/raster.h"
+
 #include <opencv2/core.hpp>
 
 #include <filesystem>
@@ -19,6 +21,10 @@ public:
 private:
   std::filesystem::path dir_;
 };
+
+//! The pixels of an 8-bit OpenCV image (gray, or 3 or 4 channels as they are stored) as the
+//! pipeline reads pixels in memory; the image must outlive the view.
+PixelView pixel_view(const cv::Mat& img);
 
 //! Writes an image with OpenCV; returns the path.
 std::string write_image(const TempDir& dir, const std::string& name, const cv::Mat& img);
