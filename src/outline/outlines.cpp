@@ -115,7 +115,8 @@ std::vector<CurvePath> fit_outline_curves(const std::vector<std::vector<Vec2>>& 
   for (size_t k = 0; k < out.size(); ++k)
     if (!crossing[k] || polygons[k].pieces.size() > kFewPoints) kept.push_back(std::move(out[k])), kept_polygons.push_back(std::move(polygons[k]));
   for (int round = 0; round < kCrossingRounds; ++round) {
-    crossing = detail::crossing_paths(kept, kCrossingChord);
+    // (Nothing left out: the first round's crossings are those just found.)
+    if (round > 0 || kept.size() != out.size()) crossing = detail::crossing_paths(kept, kCrossingChord);
     bool any = false;
     for (size_t k = 0; k < kept.size(); ++k)
       if (crossing[k]) kept[k] = kept_polygons[k], any = true;
