@@ -45,7 +45,6 @@ double narrowest_area_width() { return 2 * kWidestPerThick * kMinThickRadius - 1
 
 FillRegions fill_regions(const InkMask& mask, bool all) {
   FillRegions out;
-  out.fill.assign(mask.ink.size(), 0);
   if (mask.width <= 0 || mask.height <= 0) return out;
   cv::Mat ink(mask.height, mask.width, CV_8U);
   for (int y = 0; y < mask.height; ++y)
@@ -57,10 +56,13 @@ FillRegions fill_regions(const InkMask& mask, bool all) {
     for (int l = 1; l < n; ++l) filled[l] = 1;
   } else {
     // The distance to the page, the frame's edge counting as page (a region is as wide as it
-    // is seen; an all-ink image is not infinitely wide).
+    // is seen; an all-ink image is not infinitely wide). A view into the framed distances: a
+    // copy would be another full-size float image.
     cv::Mat framed;
     cv::copyMakeBorder(ink, framed, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    const cv::Mat d = page_distance(framed)(cv::Rect(1, 1, ink.cols, ink.rows)).clone();
+    cv::Mat d = page_distance(framed)(cv::Rect(1, 1, ink.cols, ink.rows));
+    framed.release();
+    ink.release();
     // Each region's widest half-width, and the axis pixels' distances.
     std::vector<float> widest(n, 0);
     std::vector<std::pair<int, float>> axis;  // (region, distance)
@@ -101,17 +103,18 @@ FillRegions fill_regions(const InkMask& mask, bool all) {
     const double r = std::max(kThickPerStroke * out.stroke_radius, kMinThickRadius);
     out.thick_radius = r;
     // The pixels within r of a pixel at least r from the page: the ink's opening by a disc of radius r.
-    cv::Mat not_core(ink.size(), CV_8U, cv::Scalar(255));
+    cv::Mat not_core(d.size(), CV_8U, cv::Scalar(255));
     bool any = false;
     for (int l = 1; l < n; ++l) any |= widest[l] >= kWidestPerThick * r;
     for (int y = 0; any && y < d.rows; ++y)
       for (int x = 0; x < d.cols; ++x)
         if (d.at<float>(y, x) >= r) not_core.at<uint8_t>(y, x) = 0;
+    d.release();  // before the second distance image
     if (any) {
       const cv::Mat to_core = page_distance(not_core);
       std::vector<size_t> thick(n, 0);
-      for (int y = 0; y < d.rows; ++y)
-        for (int x = 0; x < d.cols; ++x) {
+      for (int y = 0; y < labels.rows; ++y)
+        for (int x = 0; x < labels.cols; ++x) {
           const int l = labels.at<int>(y, x);
           if (l != 0 && to_core.at<float>(y, x) <= r) ++thick[l];
         }
@@ -126,6 +129,7 @@ FillRegions fill_regions(const InkMask& mask, bool all) {
   for (int l = 1; l < n; ++l)
     if (filled[l]) ++out.regions, out.pixels += stats.at<int>(l, cv::CC_STAT_AREA);
   if (out.regions == 0) return out;
+  out.fill.assign(mask.ink.size(), 0);
   for (int y = 0; y < mask.height; ++y)
     for (int x = 0; x < mask.width; ++x)
       out.fill[static_cast<size_t>(y) * mask.width + x] = filled[labels.at<int>(y, x)];

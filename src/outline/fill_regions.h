@@ -11,7 +11,7 @@ namespace otvec::detail {
 
 //! The ink regions traced as filled outlines.
 struct FillRegions {
-  std::vector<uint8_t> fill;   //!< row-major like the mask: 1 on a pixel of a filled region
+  std::vector<uint8_t> fill;   //!< row-major like the mask: 1 on a pixel of a filled region (empty when none is)
   size_t regions = 0;          //!< filled regions
   size_t pixels = 0;           //!< their pixels
   double stroke_radius = 0;    //!< the page's stroke half-width: the median distance from its strokes' axes to the page, pixels
