@@ -216,6 +216,7 @@ Run run_child(const std::vector<WeightedPoint>& pts, const otvec::ReconstructOpt
 struct PageRun {
   bool ok = false;
   double seconds = 0, curve_seconds = 0;  // the whole run, and its curve stage
+  double peak_mb = 0;                     // the run's own peak resident memory (above what it inherits)
   size_t kept = 0, points = 0, edges = 0;
 };
 
@@ -247,7 +248,10 @@ PageRun run_page_child(const std::string& png, const std::string& svg, bool curv
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    const PageRun r = run_page(png, svg, curves);
+    if (std::ofstream clear("/proc/self/clear_refs"); clear) clear << "5";  // the peak: this run's, as in run_child
+    const long base = rss_kb();
+    PageRun r = run_page(png, svg, curves);
+    r.peak_mb = std::max(0L, peak_rss_kb() - base) / 1024.0;
     if (write(fd[1], &r, sizeof r) != sizeof r) _exit(1);
     _exit(0);
   }
@@ -258,6 +262,25 @@ PageRun run_page_child(const std::string& png, const std::string& svg, bool curv
   if (read(fd[0], &r, sizeof r) != sizeof r) r = {};
   close(fd[0]);
   return r;
+}
+
+// potrace (if on the PATH) on the same page, PBM to SVG at its defaults: the fastest of `reps`
+// runs, each its own process; NAN when it is not installed or fails.
+double potrace_seconds(const std::string& pbm, const std::string& svg, int reps) {
+  double best = NAN;
+  for (int r = 0; r < std::max(1, reps); ++r) {
+    const auto t0 = Clock::now();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execlp("potrace", "potrace", "-s", "-o", svg.c_str(), pbm.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return NAN;
+    const double t = seconds_since(t0);
+    best = std::isnan(best) ? t : std::min(best, t);
+  }
+  return best;
 }
 
 double delaunay_seconds(const std::vector<WeightedPoint>& pts) {
@@ -312,7 +335,7 @@ int main(int argc, char** argv) {
   app.add_option("--cgal-max-seconds", cgal_max_seconds, "give up a CGAL run after this long");
   app.add_option("--otvec-max-seconds", otvec_max_seconds, "give up an otvec run after this long");
   app.add_flag("--all-points", all_points, "otvec builds its first triangulation from all points (no automatic subset, Sec. 3.6.1)");
-  app.add_flag("--page", page, "also time a 4000 x 3000 line-art page end to end (PNG to SVG)");
+  app.add_flag("--page", page, "also time a 4000 x 3000 line-art page end to end (PNG to SVG), beside potrace and the Delaunay of its points and of its ink pixels");
   app.add_option("--json", json_path, "also write the rows as JSON");
   app.add_option("--seed", seed, "seed of the generated inputs");
   CLI11_PARSE(app, argc, argv);
@@ -408,17 +431,34 @@ int main(int argc, char** argv) {
       }
       times.push_back(last.seconds);
     }
-    // The floor as the rows measure it: in this process, on memory new to it, as otvec's runs
-    // get theirs (after a page run here it would find that run's page faults paid); the
-    // fastest of three.
+    // The floors as the rows measure them: in this process, on memory new to it, as otvec's runs
+    // get theirs (after a page run here it would find that run's page faults paid); the fastest
+    // of three. Of the points the engine gets, and of every ink pixel (any method that looks at
+    // each of them).
     const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, otvec::default_raster_options()).points.points;
     double dt = delaunay_seconds(page_points);
     for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));
+    otvec::RasterOptions pixels_only = otvec::default_raster_options();
+    pixels_only.contract = pixels_only.stroke_widths = false;
+    pixels_only.merge_cell = 0;
+    const std::vector<WeightedPoint> ink_pixels = otvec::read_image_points(png, pixels_only).points.points;
+    double dp = delaunay_seconds(ink_pixels);
+    for (int k = 0; k < 2; ++k) dp = std::min(dp, delaunay_seconds(ink_pixels));
+    // potrace on the same ink (the PNG's dark half as a bitmap).
+    const std::string pbm = dir + "/otvec-bench-page.pbm", psvg = dir + "/otvec-bench-page-potrace.svg";
+    cv::imwrite(pbm, img >= 128);
+    const double tp = potrace_seconds(pbm, psvg, 3);
+    std::filesystem::remove(pbm);
+    std::filesystem::remove(psvg);
     const double total = median(times);
     std::printf("\npage 4000 x 3000, %zu ink pixels, %zu points after merging: PNG to SVG in %.2f s (median of %zu runs, "
-                "%.2f-%.2f; Delaunay of its points %.2f s, ratio %.1f); %zu edges\n", last.kept, last.points, total,
+                "%.2f-%.2f), %.0f MB; %zu edges\n", last.kept, last.points, total,
                 times.size(), *std::min_element(times.begin(), times.end()), *std::max_element(times.begin(), times.end()),
-                dt, total / dt, last.edges);
+                last.peak_mb, last.edges);
+    std::printf("  Delaunay of its points %.2f s (ratio %.1f), of its ink pixels %.2f s (ratio %.1f)", dt, total / dt, dp,
+                total / dp);
+    if (std::isnan(tp)) std::printf("; potrace not found\n");
+    else std::printf("; potrace (PBM to SVG) %.3f s (ratio %.1f)\n", tp, total / tp);
     // The curve stage's share of a run with --curves on.
     const PageRun curved = run_page_child(png, svg, true);
     if (curved.ok)
