@@ -18,77 +18,30 @@ TEST(Tidy, SmallKinksAreStraightenedRealBendsStay) {
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
 }
 
-TEST(Tidy, KinksInsideAJunctionsInkAreStraightened) {
-  // A vertical stroke 8 wide through a junction of degree 4 jogs 2 px aside 4 px before it: more
-  // than a kink's 0.75 px, but inside the junction's blob of ink. The same jog 30 px away stays.
-  for (const double from : {4.0, 30.0}) {
-    Builder b;
-    const int j = b.vertex(0, 0);
-    b.edge(j, b.vertex(-60, 0), 8, 8);
-    b.edge(j, b.vertex(60, 0), 8, 8);
-    const int below = b.vertex(0, 60);
-    b.edge(j, below, 8, 8);
-    const int jog = b.vertex(2, -from), top = b.vertex(0, -from - 40);
-    b.edge(j, jog, 8, 8);
-    b.edge(jog, top, 8, 8);
-    const double mass = mass_of(b.r);
-    TidyOptions o;
-    o.curve_offset = 0;
-    const TidyStats st = tidy(b.r, o);
-    EXPECT_EQ(st.straightened, from < 8 ? 1u : 0u) << from;
-    EXPECT_EQ(with_degree(b.r, 4).size(), 1u) << from;
-    EXPECT_EQ(with_degree(b.r, 2).size(), from < 8 ? 0u : 1u) << from;
-    EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
-    EXPECT_FALSE(has_crossing_edges(b.r));
-  }
-}
-
-TEST(Tidy, JogsTiedToAJunctionByJoinsAreStraightenedWhenTheirNeighbourMoves) {
-  // An X of strokes 8 wide whose vertical was joined to the junction by two links (ends that
-  // snapped onto it), each end 2 px aside, 4 px from it; the vertices above and below them sit on
-  // the chords and go first, which keeps the ends in place in that pass. A second look at the
-  // vertices tied to a junction by a link straightens them: one vertex of degree 4, none of 2.
+TEST(Tidy, OnlyKinksWithinTheDeviationGoWhateverTheStroke) {
+  // A stroke 6 wide: a vertex 0.5 px off the chord of neighbours 8 px apart goes; one 1.5 px off
+  // stays, between near neighbours as between far ones. A brush stroke 30 wide keeps a turn
+  // 8 px deep: the allowance is the same 0.75 px whatever the width.
   Builder b;
-  const int j = b.vertex(0, 0);
-  b.edge(j, b.vertex(-60, 0), 8, 8);
-  b.edge(j, b.vertex(60, 0), 8, 8);
-  for (const double side : {-1.0, 1.0}) {
-    const int end = b.vertex(-2, 4 * side), mid = b.vertex(-1.5, 18 * side), far = b.vertex(0, 60 * side);
-    b.edge(far, mid, 8, 8);
-    b.edge(mid, end, 8, 8);
-    b.edge(end, j, 8, 0);  // the link: no ink
-  }
+  const int a = b.vertex(0, 0), k = b.vertex(4, 0.5), c = b.vertex(8, 0), n = b.vertex(12, 1.5), m = b.vertex(16, 0);
+  const int d = b.vertex(36, 1.5), e = b.vertex(56, 0);
+  b.edge(a, k, 6, 6);
+  b.edge(k, c, 6, 6);
+  b.edge(c, n, 6, 6);
+  b.edge(n, m, 6, 6);
+  b.edge(m, d, 6, 6);
+  b.edge(d, e, 6, 6);
   const double mass = mass_of(b.r);
   TidyOptions o;
   o.curve_offset = 0;
   const TidyStats st = tidy(b.r, o);
-  EXPECT_EQ(st.straightened, 4u);
-  EXPECT_EQ(with_degree(b.r, 4).size(), 1u);
-  EXPECT_EQ(with_degree(b.r, 2).size(), 0u);
-  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
-  EXPECT_FALSE(has_crossing_edges(b.r));
-}
-
-TEST(Tidy, NoiseOnShortStretchesIsStraightenedByStrokeWidth) {
-  // A stroke 6 wide: a vertex 1.5 px off the chord of neighbours 8 px apart is noise and goes;
-  // the same offset between neighbours 40 px apart is a bend and stays.
-  Builder b;
-  const int a = b.vertex(0, 0), k = b.vertex(4, 1.5), c = b.vertex(8, 0), d = b.vertex(28, 1.5), e = b.vertex(48, 0);
-  b.edge(a, k, 6, 6);
-  b.edge(k, c, 6, 6);
-  b.edge(c, d, 6, 6);
-  b.edge(d, e, 6, 6);
-  const double mass = mass_of(b.r);
-  const TidyStats st = tidy(b.r, {});
   EXPECT_EQ(st.straightened, 1u);
-  ASSERT_EQ(b.r.vertices.size(), 4u);
-  bool bend = false, kink = false;
-  for (const Vec2& p : b.r.vertices) bend |= p.x == 28, kink |= p.x == 4;
-  EXPECT_TRUE(bend);
+  bool kink = false, near = false, far = false;
+  for (const Vec2& p : b.r.vertices) kink |= p.x == 4, near |= p.x == 12, far |= p.x == 36;
   EXPECT_FALSE(kink);
+  EXPECT_TRUE(near);
+  EXPECT_TRUE(far);
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
-  // A brush stroke 30 wide: a turn 8 px deep between neighbours 50 px apart is its shape, not
-  // noise (the allowance is 2.5 px at most, whatever the width).
   Builder brush;
   const int p0 = brush.vertex(0, 0), p1 = brush.vertex(25, 8), p2 = brush.vertex(50, 0);
   brush.edge(p0, p1, 30, 30);

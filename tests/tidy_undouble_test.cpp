@@ -1,4 +1,4 @@
-// Undoubling: doubled strokes, strays, small loops and faint rungs go.
+// Undoubling: doubled strokes, strays and small loops go.
 #include "tidy_helpers.h"
 
 using namespace otvec;
@@ -189,56 +189,6 @@ TEST(Tidy, SmallLoopsGoLoopsWithAHoleStay) {
     }
   EXPECT_FALSE(speck);
   EXPECT_TRUE(ring);
-  EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
-  EXPECT_FALSE(has_crossing_edges(b.r));
-}
-
-TEST(Tidy, FaintRungsBetweenStrokesGoInkedRungsAndLadderRungsStay) {
-  // Strokes 8 wide converge at an apex (a V on a stem). A faint chain (a speck in the notch,
-  // joined to both arms) runs across between them near the apex: it goes, its ink to its ends.
-  // The same V with a crossbar of full ink (an A) keeps it, and so does a ladder whose faint
-  // rung closes no small cycle (its rails meet far away).
-  Builder b;
-  auto vee = [&](double x0, double rung_density) {
-    const int l0 = b.vertex(x0 - 20, 0), l1 = b.vertex(x0 - 6, 28), apex = b.vertex(x0, 40);
-    const int r0 = b.vertex(x0 + 20, 0), r1 = b.vertex(x0 + 6, 28), foot = b.vertex(x0, 80);
-    b.edge(l0, l1, 8, 8);
-    b.edge(l1, apex, 8, 8);
-    b.edge(r0, r1, 8, 8);
-    b.edge(r1, apex, 8, 8);
-    b.edge(apex, foot, 8, 8);
-    const int mid = b.vertex(x0, 27);  // a chain of two edges
-    b.edge(l1, mid, 4, rung_density);
-    b.edge(mid, r1, 4, rung_density);
-  };
-  vee(50, 1);
-  vee(150, 8);
-  const int t0 = b.vertex(200, 0), t1 = b.vertex(250, 0), t2 = b.vertex(300, 0);
-  const int u0 = b.vertex(200, 12), u1 = b.vertex(250, 12), u2 = b.vertex(300, 12);
-  b.edge(t0, t1, 8, 8);
-  b.edge(t1, t2, 8, 8);
-  b.edge(u0, u1, 8, 8);
-  b.edge(u1, u2, 8, 8);
-  b.edge(t0, u0, 8, 8);
-  b.edge(t2, u2, 8, 8);
-  b.edge(t1, u1, 3, 1);
-  const double mass = mass_of(b.r);
-  TidyOptions o;
-  o.straighten = 0;
-  const TidyStats st = tidy(b.r, o);
-  EXPECT_EQ(st.rungs, 1u);
-  auto has_edge_at = [&](Vec2 p, Vec2 q) {
-    for (const ResultEdge& e : b.r.edges) {
-      const Vec2 a = b.r.vertices[e.a], c = b.r.vertices[e.b];
-      if ((a.x == p.x && a.y == p.y && c.x == q.x && c.y == q.y) || (a.x == q.x && a.y == q.y && c.x == p.x && c.y == p.y)) return true;
-    }
-    return false;
-  };
-  EXPECT_FALSE(has_edge_at({44, 28}, {50, 27}));
-  EXPECT_FALSE(has_edge_at({50, 27}, {56, 28}));
-  EXPECT_TRUE(has_edge_at({144, 28}, {150, 27}));
-  EXPECT_TRUE(has_edge_at({250, 0}, {250, 12}));
-  EXPECT_TRUE(has_edge_at({44, 28}, {50, 40}));  // the arms stay
   EXPECT_NEAR(mass_of(b.r), mass, 1e-9 * mass);
   EXPECT_FALSE(has_crossing_edges(b.r));
 }

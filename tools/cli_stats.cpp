@@ -73,7 +73,7 @@ nlohmann::ordered_json stats_json(const Settings& s, const std::string& input, c
   j["known_failures"] = res.stats.known_failures;
   j["simulations"] = res.stats.simulations;
   j["pruned_by_bounds"] = res.stats.pruned;
-  if (v.tidied) j["tidy"] = {{"snapped", tidied.snapped}, {"light", tidied.light}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"rungs", tidied.rungs}, {"pruned", tidied.pruned}, {"forks", tidied.forks}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"settled", tidied.settled}, {"curved", tidied.curved}};
+  if (v.tidied) j["tidy"] = {{"snapped", tidied.snapped}, {"light", tidied.light}, {"bridged", tidied.bridged}, {"crossed", tidied.crossed}, {"merged", tidied.merged}, {"undoubled", tidied.undoubled}, {"strays", tidied.strays}, {"loops", tidied.loops}, {"pruned", tidied.pruned}, {"forks", tidied.forks}, {"straightened", tidied.straightened}, {"unfolded", tidied.unfolded}, {"specks", tidied.specks}, {"rounded", tidied.rounded}, {"settled", tidied.settled}, {"curved", tidied.curved}};
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (size_t i = 0; i < res.levels.size(); ++i)
     levels.push_back({{"level", s.levels[i]}, {"vertices", res.levels[i].vertices.size()},

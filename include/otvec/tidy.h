@@ -5,9 +5,8 @@
 //! darkness, a lighter line, hatching, only where it goes on across it), ends across a gap
 //! in the ink join each other, paths that pass over each other's ink join there, junctions
 //! closer than a stroke width become one, doubled strokes become one, spurs shorter than a
-//! stroke width go, faint rungs joining two strokes across a speck go, specks of ink become
-//! isolated vertices, and (given the ink) acute forks close where their arms meet and edges that
-//! cut across a curve are split at it. Plain data in and out.
+//! stroke width go, specks of ink become isolated vertices, and (given the ink) acute forks close
+//! where their arms meet and edges that cut across a curve are split at it. Plain data in and out.
 #include "otvec/reconstruct.h"
 
 #include <cstddef>
@@ -23,14 +22,12 @@ struct TidyOptions {
   double snap_ink_max = 30; //!< ... but never farther than this over ink, input units (in a wide brush stroke the ink runs on and says little)
   double bridge = 2.0;     //!< two dangling ends this far apart that face each other, or whose directions meet ahead of both, or (given the ink) the two ends of one long chain running the same way over ink between them, are joined (0: off)
   double cross = 1.0;      //!< given the ink: two paths passing this close over ink without meeting are joined there (0: off)
-  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off, and so is the removal of small loops and faint rungs)
+  double undouble = 1.25;  //!< of two chains between the same junctions (or from one junction to two ends) that stay this close to each other, the lighter goes, and so does a separate path this close to a longer stroke all along; given the ink, of two chains between the same junctions one mostly across the page goes beside one along the ink (0: off, and so is the removal of small loops)
   double merge = 1.0;      //!< junctions joined by an edge this short become one vertex (0: off)
   bool fork = true;        //!< given the ink: an acute fork's junction moves to where its arms' courses meet (false: off)
   double spur = 1.0;       //!< chains from an end to a junction this short are removed (0: off)
   double speck = 1.0;      //!< groups of edges with less ink than a stroke this many widths long become isolated vertices (0: off)
   double straighten = 0.75; //!< vertices of degree 2 this close to their neighbours' chord go, input units (0: off)
-  double wiggle = 0.35;    //!< ... or this many stroke widths close, where the neighbours are under two widths apart
-  double wiggle_max = 2.5; //!< ... but never more than this, input units (noise is a few pixels deep, whatever the stroke)
   double fold = 1.0;       //!< a path turning back at both ends of an edge this many stroke widths long (a Z) loses one of the two vertices (0: off)
   double min_width = 1.0;  //!< the stroke width assumed for edges without one, input units
   //! Given the ink: an edge next to a vertex of degree 2 turning by curve_min_turn to
@@ -56,7 +53,6 @@ struct TidyStats {
   size_t undoubled = 0; //!< doubled chains removed
   size_t strays = 0;   //!< separate paths removed that doubled a longer stroke
   size_t loops = 0;    //!< small loops (specks ringed by edges) removed
-  size_t rungs = 0;    //!< faint chains removed that joined two strokes across a speck (small cycles)
   size_t crossed = 0;  //!< pairs of paths joined where they pass over one another's ink
   size_t merged = 0;   //!< junction pairs made one
   size_t pruned = 0;   //!< spurs removed

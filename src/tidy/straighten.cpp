@@ -4,13 +4,9 @@
 namespace otvec::tidy_detail {
 
 // Removes the vertices of degree 2 that sit within `deviation` of the chord of their two
-// neighbours (small kinks, most often beside junctions), or within `wiggle` stroke widths of it
-// where the neighbours are under two widths apart (noise on a short stretch) or where the vertex
-// is within a stroke width of a junction, lightest kink first; each neighbour of a removed
-// vertex keeps its place this pass. With `links_only`, only the last: vertices tied to their
-// junction by a link (an edge without ink, from a join), whose jog the first pass left because
-// a neighbour moved (as where two ends snapped onto an X).
-size_t Graph::straighten(double deviation, double wiggle, bool links_only) {
+// neighbours (small kinks, most often beside junctions), lightest kink first; each neighbour of
+// a removed vertex keeps its place this pass.
+size_t Graph::straighten(double deviation) {
   std::vector<std::pair<double, int>> kinks;
   for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
     const int v = static_cast<int>(vi);
@@ -18,22 +14,7 @@ size_t Graph::straighten(double deviation, double wiggle, bool links_only) {
     const int a = other(inc_[v][0], v), b = other(inc_[v][1], v);
     if (a == b) continue;
     const double d = dist_to_segment(pos(a), pos(b), pos(v));
-    // Within a short stretch (neighbours under two stroke widths apart) a kink up to `wiggle`
-    // stroke widths deep is noise.
-    const double w = std::max(width(inc_[v][0]), width(inc_[v][1]));
-    double allowed = dist(pos(a), pos(b)) <= 2 * w ? std::max(deviation, std::min(wiggle * w, o_.wiggle_max)) : deviation;
-    if (links_only) allowed = 0;
-    // So is one within a stroke width of a junction (the stroke there as wide as the junction's
-    // widest edge): inside the junction's blob of ink the path's course is not seen.
-    for (int u : {a, b}) {
-      if (degree(u) < 3) continue;
-      double wj = w;
-      for (int f : inc_[u]) wj = std::max(wj, width(f));
-      const bool link = (!inked(inc_[v][0]) && other(inc_[v][0], v) == u) || (!inked(inc_[v][1]) && other(inc_[v][1], v) == u);
-      if (links_only && !link) continue;
-      if (dist(pos(v), pos(u)) <= wj) allowed = std::max(allowed, std::min(wiggle * wj, o_.wiggle_max));
-    }
-    if (d <= allowed && allowed > 0) kinks.push_back({d, v});
+    if (d <= deviation) kinks.push_back({d, v});
   }
   std::sort(kinks.begin(), kinks.end());
   std::vector<char> fixed(r_.vertices.size(), 0);

@@ -41,12 +41,8 @@ constexpr Pass kPasses[] = {
        if (r.stats.forks > 0 && r.o.merge > 0) r.stats.merged += r.g.merge_junctions();  // the moved junctions
      }},
     {"loops", [](const TidyOptions& o) { return o.undouble > 0; }, [](Run& r) { r.stats.loops = r.g.drop_loops(); }},
-    {"rungs", [](const TidyOptions& o) { return o.undouble > 0; }, [](Run& r) { r.stats.rungs = r.g.drop_rungs(); }},
     {"straighten", [](const TidyOptions& o) { return o.straighten > 0; },
-     [](Run& r) {
-       r.stats.straightened = r.g.straighten(r.o.straighten, r.o.wiggle);
-       r.stats.straightened += r.g.straighten(r.o.straighten, r.o.wiggle, true);  // then the links
-     }},
+     [](Run& r) { r.stats.straightened = r.g.straighten(r.o.straighten); }},
     {"unfold", [](const TidyOptions& o) { return o.fold > 0; }, [](Run& r) { r.stats.unfolded = r.g.unfold(); }},
     {"specks", [](const TidyOptions& o) { return o.speck > 0; }, [](Run& r) { r.stats.specks = r.g.drop_specks(); }},
     {"curves", [](const TidyOptions& o) { return o.curve_offset > 0; },

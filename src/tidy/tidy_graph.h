@@ -98,10 +98,9 @@ public:
   int merged_degree(int e) const;
   size_t close_forks();
   size_t drop_loops();
-  size_t drop_rungs();
   size_t prune_spurs();
   size_t drop_specks();
-  size_t straighten(double deviation, double wiggle, bool links_only = false);
+  size_t straighten(double deviation);
   size_t unfold();
   size_t follow_curves(std::span<const WeightedPoint> ink, const PointGrid& grid);
   size_t round_bends(std::span<const WeightedPoint> ink, const PointGrid& grid, size_t& settled);

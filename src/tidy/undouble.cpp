@@ -1,4 +1,4 @@
-// Doubled strokes become one; separate strays beside a longer stroke, small loops and faint rungs go.
+// Doubled strokes become one; separate strays beside a longer stroke and small loops go.
 #include "tidy/tidy_graph.h"
 
 namespace otvec::tidy_detail {
@@ -185,58 +185,6 @@ size_t Graph::drop_loops() {
       ++done;
       k = static_cast<size_t>(-1);  // the junction's edges changed: look again from the first
       if (degree(v) < 3) break;
-    }
-  }
-  return done;
-}
-
-// Removes faint rungs: a chain between two junctions of degree 3, no longer than kFaintReach
-// stroke widths, with under kFaint of the ink per length of the strokes at its ends, that is the
-// stem of a T at both (the two other edges there within 30 degrees of a straight line) and whose
-// ends stay joined without it within 2 kFaintReach widths: a speck in the gap between two
-// strokes, or in the notch where two converge, joined to both across it (a small cycle of edges
-// with a faint side; at a split X-junction, a triangle). Its ink goes to its two ends.
-size_t Graph::drop_rungs() {
-  size_t done = 0;
-  for (size_t vi = 0; vi < r_.vertices.size(); ++vi) {
-    const int a = static_cast<int>(vi);
-    for (size_t k = 0; k < inc_[a].size() && degree(a) == 3; ++k) {
-      const Walk rung = walk_from_edge(a, inc_[a][k]);
-      const int b = rung.end;
-      if (b == a || degree(a) != 3 || degree(b) != 3) continue;
-      // At each end the stroke passes straight through (the rung the stem of a T).
-      auto through = [&](int v, int own) {
-        Vec2 d[2];
-        int n = 0;
-        for (int f : inc_[v])
-          if (f != own) {
-            const Vec2 p = pos(other(f, v));
-            const double l = dist(p, pos(v));
-            if (l <= 0) return false;
-            d[n++] = {(p.x - pos(v).x) / l, (p.y - pos(v).y) / l};
-          }
-        return d[0].x * d[1].x + d[0].y * d[1].y <= -kAhead;
-      };
-      if (!through(a, rung.edges.front()) || !through(b, rung.edges.back())) continue;
-      double mass = 0, w = 0, density = 0;
-      for (int e : rung.edges) mass += edge(e).mass;
-      stroke_beside(a, rung.edges.front(), w, density);
-      stroke_beside(b, rung.edges.back(), w, density);
-      if (mass <= 0 || rung.length > kFaintReach * w || mass >= kFaint * density * rung.length) continue;
-      // Joined without it: from a, not through its first edge (its inner vertices lead nowhere else).
-      if (!within_reach(a, b, 2 * kFaintReach * w, rung.edges.front())) continue;
-      for (int e : rung.edges) {
-        r_.vertex_mass[b] += 0.5 * edge(e).mass;
-        edge(e).mass *= 0.5;
-        kill_edge(e, a);
-      }
-      for (int u : rung.inner) {
-        r_.vertex_mass[a] += 0.5 * r_.vertex_mass[u];
-        r_.vertex_mass[b] += 0.5 * r_.vertex_mass[u];
-        r_.vertex_mass[u] = 0;
-      }
-      ++done;
-      k = static_cast<size_t>(-1);  // a's edges changed: look again from the first
     }
   }
   return done;
