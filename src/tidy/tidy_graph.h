@@ -233,8 +233,8 @@ private:
     return w;
   }
 
-  // Is vertex `to` within path length `reach` of vertex `from` along the edges (but `skip`)?
-  bool within_reach(int from, int to, double reach, int skip = -1) const {
+  // Is vertex `to` within path length `reach` of vertex `from` along the edges?
+  bool within_reach(int from, int to, double reach) const {
     std::vector<std::pair<int, double>> seen{{from, 0.0}};  // few vertices: a short list
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -250,7 +250,6 @@ private:
       if (v == to) return true;
       if (d > *known(v)) continue;
       for (int e : inc_[v]) {
-        if (e == skip) continue;
         const int u = other(e, v);
         const double du = d + length(e);
         if (du > reach) continue;
