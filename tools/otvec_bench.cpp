@@ -294,6 +294,13 @@ double delaunay_seconds(const std::vector<WeightedPoint>& pts) {
   return seconds_since(t0);
 }
 
+// The fastest of three: the floor as the page line measures it.
+double fastest_delaunay_seconds(const std::vector<WeightedPoint>& pts) {
+  double best = delaunay_seconds(pts);
+  for (int k = 0; k < 2; ++k) best = std::min(best, delaunay_seconds(pts));
+  return best;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -436,14 +443,12 @@ int main(int argc, char** argv) {
     // of three. Of the points the engine gets, and of every ink pixel (any method that looks at
     // each of them).
     const std::vector<WeightedPoint> page_points = otvec::read_image_points(png, otvec::default_raster_options()).points.points;
-    double dt = delaunay_seconds(page_points);
-    for (int k = 0; k < 2; ++k) dt = std::min(dt, delaunay_seconds(page_points));
+    const double dt = fastest_delaunay_seconds(page_points);
     otvec::RasterOptions pixels_only = otvec::default_raster_options();
     pixels_only.contract = pixels_only.stroke_widths = false;
     pixels_only.merge_cell = 0;
     const std::vector<WeightedPoint> ink_pixels = otvec::read_image_points(png, pixels_only).points.points;
-    double dp = delaunay_seconds(ink_pixels);
-    for (int k = 0; k < 2; ++k) dp = std::min(dp, delaunay_seconds(ink_pixels));
+    const double dp = fastest_delaunay_seconds(ink_pixels);
     // potrace on the same ink (the PNG's dark half as a bitmap).
     const std::string pbm = dir + "/otvec-bench-page.pbm", psvg = dir + "/otvec-bench-page-potrace.svg";
     cv::imwrite(pbm, img >= 128);
