@@ -29,6 +29,7 @@ target_include_directories(image_decode_test PRIVATE ${PROJECT_SOURCE_DIR}/src) 
 otvec_test(width_test)
 otvec_test(curves_test)
 otvec_test(fills_test)
+otvec_test(faint_lines_test)
 target_include_directories(fills_test PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the boundary tracer
 otvec_test(property_test)
 otvec_test(export_test tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)

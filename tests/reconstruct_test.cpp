@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <utility>
@@ -289,6 +290,49 @@ TEST(Reconstruct, WeakGroupsGoUnlessTheyHoldTheInk) {
   const ReconstructResult ri = reconstruct(icon, o);
   for (const auto& [a, b] : strokes) EXPECT_GT(kept_near(ri.result, a, b), 0.5 * 40) << a.x << " " << a.y;
   EXPECT_NEAR(result_mass(ri.result), 160, 1e-9 * 160);
+}
+
+// keep_component: the caller is asked about each group the component relevance would drop (and
+// only those), and the groups it keeps stay, edges and all; the others go as before.
+TEST(Reconstruct, KeepComponentIsAskedOnlyAboutWeakGroups) {
+  ReconstructOptions o;
+  o.tolerance = 1;
+  o.component_relevance = 200;
+  std::vector<WeightedPoint> page = sample_polyline({{0, 0}, {200, 0}}, false, 800);
+  add_noise(page, 0.5, 3);
+  // Specks in two rows, at y about 24 and 64, each a pair of 3-point clusters 3 apart.
+  for (int k = 0; k < 20; ++k) {
+    const double cx = 10 + 20 * (k % 10), cy = 24 + 40 * (k / 10);
+    for (int i = 0; i < 6; ++i) page.push_back({cx + 3 * (i / 3) + 0.3 * (i % 3), cy + 0.2 * (i % 2), 1, 0});
+  }
+  const ReconstructResult dropped = reconstruct(page, o);
+  size_t asked = 0;
+  bool line_asked = false;
+  o.keep_component = [&](const std::vector<std::pair<Vec2, Vec2>>& segments) {
+    ++asked;
+    for (const auto& [a, b] : segments) line_asked = line_asked || a.y < 10 || b.y < 10;
+    return segments.front().first.y < 44;  // the upper row stays
+  };
+  const ReconstructResult kept = reconstruct(page, o);
+  EXPECT_GT(asked, 0u);
+  EXPECT_FALSE(line_asked);
+  // Edges in the upper row, the lower row and on the line.
+  auto rows = [](const Reconstruction& r) {
+    std::array<size_t, 3> n{};
+    for (const ResultEdge& e : r.edges) {
+      const double y = r.vertices[e.a].y;
+      ++n[y < 10 ? 2 : y < 44 ? 0 : 1];
+    }
+    return n;
+  };
+  const auto before = rows(dropped.result), after = rows(kept.result);
+  EXPECT_GT(after[0], before[0]);   // the groups kept
+  EXPECT_EQ(after[1], before[1]);   // those refused go as before
+  EXPECT_EQ(after[2], before[2]);   // the line, never asked about, as it was
+  // The same simplification: keeping only moves edges between the kept and the filtered.
+  EXPECT_EQ(kept.result.edges.size() + kept.result.filtered_edges.size(),
+            dropped.result.edges.size() + dropped.result.filtered_edges.size());
+  EXPECT_NEAR(result_mass(kept.result), result_mass(dropped.result), 1e-9 * result_mass(dropped.result));
 }
 
 // Building T0 from a subset keeps every point's mass.

@@ -156,7 +156,8 @@ void add_options(CLI::App& app, Settings& s) {
   app.add_option("--init-points", s.init_points, "build the first triangulation from N random points, all keeping their mass (default: all points; with -n on a large input, 20 per vertex, at least 20,000)")->group(eng);
   app.add_option("--relevance", s.relevance, "drop edges whose relevance is below R (default 0: keep all)")->group(eng);
   app.add_option("--component-relevance", s.component_relevance, "drop connected groups of edges none of which "
-                                                                 "reaches relevance R (specks chained by short edges; default for images 200 on speckled pages, else 50; 0 for point sets)")->group(eng);
+                                                                 "reaches relevance R (specks chained by short edges; default for images 200 on speckled pages, else 50, a group 20 px long "
+                                                                 "lying on ink all along kept whatever its relevance; 0 for point sets)")->group(eng);
   app.add_option("--seed", s.seed, "seed of every random choice")->capture_default_str()->group(eng);
   app.add_option("--engine", s.engine, "otvec, or cgal for CGAL's Optimal_transportation_reconstruction_2")
       ->check(CLI::IsMember({"otvec", "cgal"}))->capture_default_str()->group(eng);

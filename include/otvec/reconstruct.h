@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace otvec {
@@ -51,6 +52,9 @@ struct ReconstructOptions {
   size_t init_cell_min_points = 200000; //!< automatic grid T0: only on inputs of more distinct points
   double relevance = 0;            //!< drop solid edges whose relevance is below this (Sec. 3.5); 0: keep all
   double component_relevance = 0;  //!< drop connected groups of edges none of which reaches this relevance; 0: keep
+  //! A group of edges that component_relevance would drop is kept when this returns true for its
+  //! edges (as segments); empty: dropped. The vectorizer keeps a group that lies on ink all along.
+  std::function<bool(const std::vector<std::pair<Vec2, Vec2>>&)> keep_component;
   WidthModel width_model = WidthModel::None; //!< what an edge's measure is: a segment, or a band
   double max_width = 0;            //!< WidthModel::Free: the largest width of an edge's measure
   double width_slack = 0.25;       //!< WidthModel::Prior: an edge's width stays in [(1 - s) w, (1 + s) w]

@@ -40,6 +40,9 @@ constexpr double kImageComponentRelevance = 50, kSpeckledComponentRelevance = 20
 // ... the stronger component rule only where specks are this share of the ink (salt and pepper):
 // below it, small text and dotted lines are more of the small groups than noise is.
 constexpr double kHeavySpeckFraction = 0.25;
+// A group of edges under the component relevance is a line all the same (a faint contour among
+// specks) where at least this share of it lies on ink and it is this many pixels long.
+constexpr double kOnInkShare = 0.95, kOnInkLength = 20;
 // Point sets stop by a tolerance of this many times their spacing (the median distance from a
 // point to its 8th nearest), or where they have none (most points on others) this share of their
 // diagonal; but where their lines' scatter is over a sixth of the spacing (points dense across a
@@ -169,6 +172,25 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
                            : out.image ? (out.speck_fraction > kHeavySpeckFraction ? kSpeckledComponentRelevance : kImageComponentRelevance)
                                        : 0;
+  // (the test reads the mask, which this function owns: out.engine does not keep it)
+  const bool on_ink_components = out.image && mask.width > 0 && eo.component_relevance > 0 && !eo.keep_component;
+  if (on_ink_components) {
+    eo.keep_component = [&mask](const std::vector<std::pair<Vec2, Vec2>>& segments) {
+      double length = 0;
+      size_t on = 0, all = 0;
+      for (const auto& [a, b] : segments) {
+        const double l = std::hypot(b.x - a.x, b.y - a.y);
+        length += l;
+        const int n = std::max(1, static_cast<int>(std::ceil(2 * l / mask.unit)));  // every half pixel
+        for (int k = 0; k < n; ++k) {
+          const double t = (k + 0.5) / n;
+          on += mask.covers(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)) ? 1 : 0;
+        }
+        all += static_cast<size_t>(n);
+      }
+      return length >= kOnInkLength * mask.unit && static_cast<double>(on) >= kOnInkShare * static_cast<double>(all);
+    };
+  }
   if (points.empty() && fills.mass > 0) {
     // All the ink is in filled areas (or specks too small to outline): no stroke to reconstruct.
     out.reconstruction = {};
@@ -181,6 +203,7 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
       throw InvalidInput(name + ": " + e.what());
     }
   }
+  if (on_ink_components) eo.keep_component = nullptr;
   const auto reconstructed = Clock::now();
   out.seconds_reconstruct = seconds_between(loaded, reconstructed);
 

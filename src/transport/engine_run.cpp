@@ -202,7 +202,8 @@ Reconstruction Engine::extract(size_t target) {
 // Outliers chained by short edges (specks): a connected component of kept edges none of whose
 // edges reaches the relevance threshold carries no line; its edges move to the filtered ones,
 // unless it holds kComponentShare of the edges' mass (a short stroke of a small drawing, an icon:
-// relevance grows with a stroke's length over its width, whatever its share of the ink).
+// relevance grows with a stroke's length over its width, whatever its share of the ink), or the
+// caller's keep_component keeps it (a faint line lying on ink all along).
 void Engine::drop_weak_components(Reconstruction& res, std::vector<int>& degree) const {
   const int nv = static_cast<int>(res.vertices.size());
   std::vector<int> parent(nv);
@@ -219,9 +220,19 @@ void Engine::drop_weak_components(Reconstruction& res, std::vector<int>& degree)
     mass[find(e.a)] += e.mass;
     total += e.mass;
   }
+  std::vector<char> keep(nv, 0);
+  for (int v = 0; v < nv; ++v)
+    keep[v] = find(v) == v && (best[v] >= opt_.component_relevance || mass[v] >= kComponentShare * total);
+  if (opt_.keep_component) {
+    std::vector<std::vector<std::pair<Vec2, Vec2>>> weak(nv);
+    for (const ResultEdge& e : res.edges)
+      if (!keep[find(e.a)]) weak[find(e.a)].push_back({res.vertices[e.a], res.vertices[e.b]});
+    for (int v = 0; v < nv; ++v)
+      if (!weak[v].empty()) keep[v] = opt_.keep_component(weak[v]);
+  }
   std::vector<ResultEdge> kept;
   for (const ResultEdge& e : res.edges) {
-    if (best[find(e.a)] >= opt_.component_relevance || mass[find(e.a)] >= kComponentShare * total) {
+    if (keep[find(e.a)]) {
       kept.push_back(e);
     } else {
       res.filtered_edges.push_back(e);
