@@ -24,9 +24,15 @@ def options(binary):
             continue
         m = re.match(r"^  (-\S.*?)(?:\s{2,}(.*))?$", line)
         if m and group and group != "Positionals":
-            cur = [group, m.group(1).strip(), (m.group(2) or "").strip()]
+            opt, text = m.group(1).strip(), (m.group(2) or "").strip()
+            # An option too long for the column: its text follows after one space, and goes on
+            # in lines indented by two.
+            long = re.match(r"^(-\S+(?: [A-Z][^ ]*)?) ([a-z(].*)$", opt) if not text else None
+            if long:
+                opt, text = long.group(1), long.group(2)
+            cur = [group, opt, text]
             entries.append(cur)
-        elif cur and line.startswith("      ") and line.strip():
+        elif cur and line.strip() and (line.startswith("      ") or (line.startswith("  ") and not line.lstrip().startswith("-"))):
             cur[2] = (cur[2] + " " + line.strip()).strip()
     return entries
 
