@@ -4,6 +4,7 @@
 #include "otvec/raster.h"
 #include "otvec/vectorize.h"
 #include "otvec/reconstruct.h"
+#include "raster/image_file.h"
 #include "raster/page_distance.h"
 
 #include <gtest/gtest.h>
@@ -717,6 +718,19 @@ TEST(Raster, LargeBlobIsLinear) {
   const RasterPoints rp = read_image_points(write_image(dir, "blob.png", img), o);
   EXPECT_EQ(rp.points.points.size(), 660u * 660u);
   for (size_t i = 0; i < rp.points.points.size(); i += 997) EXPECT_GT(rp.points.points[i].width, 600);
+}
+
+// A file's bytes take its size in memory, not the 16 MB chunks it is read by (a 1 MB page held
+// 17 MB through the whole front end).
+TEST(Raster, AFilesBytesTakeItsSize) {
+  TempDir dir;
+  const std::string path = dir.path("page.bin");
+  std::vector<char> data(300000, 7);
+  std::ofstream(path, std::ios::binary).write(data.data(), static_cast<std::streamsize>(data.size()));
+  const std::vector<uint8_t> bytes = detail::read_image_file(path, uint64_t{1} << 30);
+  ASSERT_EQ(bytes.size(), data.size());
+  EXPECT_EQ(bytes[299999], 7);
+  EXPECT_LE(bytes.capacity(), data.size() + 1);
 }
 
 TEST(Raster, PageDistanceIsOpenCVsDistanceTransform) {

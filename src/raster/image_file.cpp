@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -40,11 +41,17 @@ std::vector<uint8_t> read_image_file(const std::string& path, uint64_t max_bytes
     throw InvalidInput(path + ": the file is " + megabytes(st.st_size) + ", over the memory limit of " +
                        megabytes(max_bytes) + " (raise it with --max-memory)");
   std::vector<uint8_t> bytes;
-  if (regular) bytes.reserve(static_cast<size_t>(st.st_size));
+  if (regular) bytes.reserve(static_cast<size_t>(st.st_size) + 1);
   bool sniffed = false;
   for (;;) {
     const size_t at = bytes.size();
-    const size_t chunk = at < kSniff ? kSniff - at : std::min<uint64_t>(uint64_t{1} << 24, max_bytes + 1 - at);
+    size_t chunk = at < kSniff ? kSniff - at : std::min<uint64_t>(uint64_t{1} << 24, max_bytes + 1 - at);
+    // A regular file: no more than its size and a byte to see its end, so the buffer stays the
+    // file's size (16 MB chunks made it 17 MB for a 1 MB page); more only if it grew meanwhile.
+    if (regular) {
+      const uint64_t size = static_cast<uint64_t>(st.st_size);
+      chunk = std::min<uint64_t>(chunk, at <= size ? size - at + 1 : kSniff);
+    }
     bytes.resize(at + chunk);
     const ssize_t n = ::read(fd, bytes.data() + at, chunk);
     if (n < 0 && errno == EINTR) {

@@ -355,25 +355,11 @@ bool file_starts_as_image(const std::string& path) {
   return has_image_signature(head);
 }
 
-RasterPoints read_image_points(const std::string& path, const RasterOptions& options) {
-  const uint64_t limit = options.max_memory > 0 ? options.max_memory : default_memory_limit();
-  return decode_image_points(detail::read_image_file(path, limit), path, options);
-}
+namespace {
 
-namespace detail {
-
-void check_raster_options(const RasterOptions& opt) {
-  if (opt.threshold_kind == ThresholdKind::Value && !(opt.threshold >= 0 && opt.threshold <= 1))
-    throw InvalidInput("threshold must be in [0, 1]");
-  if (!(opt.scale > 0 && opt.scale <= 1)) throw InvalidInput("scale must be in (0, 1]");
-  if (!(opt.blur >= 0) || !(opt.background_radius >= 0)) throw InvalidInput("blur and background radius must be >= 0");
-  if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
-}
-
-} // namespace detail
-
-RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
-                                 const RasterOptions& opt) {
+// The checks of an encoded image and its decoding (the pixels, and a warning or none).
+cv::Mat decode_checked(const std::vector<uint8_t>& bytes, const std::string& name, const RasterOptions& opt,
+                       std::string& warning) {
   detail::check_raster_options(opt);
   if (bytes.empty()) bad(name, "the file is empty");
   uint64_t hw = 0, hh = 0;
@@ -395,7 +381,6 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   use_huge_pages_for_images();
   cv::Mat img;
-  std::string warning;
   try {
     img = detail::decode_image(bytes, &warning);
   } catch (const cv::Exception& e) {
@@ -403,6 +388,38 @@ RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::s
   } catch (const IoError& e) {
     throw IoError("cannot read '" + name + "': " + e.what());
   }
+  return img;
+}
+
+} // namespace
+
+RasterPoints read_image_points(const std::string& path, const RasterOptions& options) {
+  const uint64_t limit = options.max_memory > 0 ? options.max_memory : default_memory_limit();
+  std::string warning;
+  cv::Mat img;
+  {
+    const std::vector<uint8_t> bytes = detail::read_image_file(path, limit);
+    img = decode_checked(bytes, path, options, warning);
+  }  // the file's bytes go before the points and the stroke maps are made
+  return detail::points_from_image(std::move(img), warning, path, options);
+}
+
+namespace detail {
+
+void check_raster_options(const RasterOptions& opt) {
+  if (opt.threshold_kind == ThresholdKind::Value && !(opt.threshold >= 0 && opt.threshold <= 1))
+    throw InvalidInput("threshold must be in [0, 1]");
+  if (!(opt.scale > 0 && opt.scale <= 1)) throw InvalidInput("scale must be in (0, 1]");
+  if (!(opt.blur >= 0) || !(opt.background_radius >= 0)) throw InvalidInput("blur and background radius must be >= 0");
+  if (!(opt.merge_cell >= 0) || !std::isfinite(opt.merge_cell)) throw InvalidInput("merge cell must be >= 0");
+}
+
+} // namespace detail
+
+RasterPoints decode_image_points(const std::vector<uint8_t>& bytes, const std::string& name,
+                                 const RasterOptions& opt) {
+  std::string warning;
+  cv::Mat img = decode_checked(bytes, name, opt, warning);
   return detail::points_from_image(std::move(img), warning, name, opt);
 }
 
