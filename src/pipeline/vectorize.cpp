@@ -172,7 +172,8 @@ VectorizeResult run(VectorizeResult out, InkMask mask, const VectorizeOptions& o
   eo.component_relevance = opt.component_relevance >= 0 ? opt.component_relevance
                            : out.image ? (out.speck_fraction > kHeavySpeckFraction ? kSpeckledComponentRelevance : kImageComponentRelevance)
                                        : 0;
-  // (the test reads the mask, which this function owns: out.engine does not keep it)
+  // The on-ink rule reads the mask, which lives only in this function: out.engine drops the rule
+  // once the engine has run.
   const bool on_ink_components = out.image && mask.width > 0 && eo.component_relevance > 0 && !eo.keep_component;
   if (on_ink_components) {
     eo.keep_component = [&mask](const std::vector<std::pair<Vec2, Vec2>>& segments) {
